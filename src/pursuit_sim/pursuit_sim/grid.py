@@ -1,0 +1,213 @@
+"""The grid world: cells, the five actions, topology, sight and path distances.
+
+Plain numpy/scipy, no ROS (after nav2_simple_commander's ``costmap_2d.py``). A cell is
+an integer index ``y * width + x``; ``x`` grows east, ``y`` grows north, the same axes as
+the ``map`` frame of the OccupancyGrid the world node publishes. Everything that needs a
+distance (the evader model, the predators, the coordinator) asks one ``Grid`` so the
+all-pairs table is computed once per map.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import shortest_path
+
+STAY, NORTH, EAST, SOUTH, WEST = range(5)
+ACTIONS = (STAY, NORTH, EAST, SOUTH, WEST)
+ACTION_NAMES = ("stay", "north", "east", "south", "west")
+DELTAS = ((0, 0), (0, 1), (1, 0), (0, -1), (-1, 0))
+TOPOLOGIES = ("torus", "bounded")
+UNREACHABLE = np.iinfo(np.int32).max
+
+
+class Grid:
+    """A W x H grid, toroidal or bounded, with a fixed obstacle mask.
+
+    ``blocked`` is indexed ``[y, x]``. Neighbour lists, sight offsets and the distance
+    table are derived once and cached, because every agent queries them every tick.
+    """
+
+    def __init__(self, blocked: np.ndarray, topology: str = "torus"):
+        if topology not in TOPOLOGIES:
+            raise ValueError(f"topology must be one of {', '.join(TOPOLOGIES)}, got {topology!r}")
+        blocked = np.asarray(blocked, dtype=bool)
+        if blocked.ndim != 2:
+            raise ValueError("blocked must be a 2-D [y, x] mask")
+        self.height, self.width = blocked.shape
+        self.topology = topology
+        self.blocked = blocked.copy()
+        self.blocked.setflags(write=False)
+        self.blocked_flat = self.blocked.ravel()
+        self.n_cells = self.width * self.height
+
+    # -- coordinates -----------------------------------------------------------------
+    def index(self, x: int, y: int) -> int:
+        return int(y) * self.width + int(x)
+
+    def coords(self, cell: int) -> tuple[int, int]:
+        y, x = divmod(int(cell), self.width)
+        return x, y
+
+    def is_free(self, cell: int) -> bool:
+        return not self.blocked_flat[cell]
+
+    @cached_property
+    def free_cells(self) -> np.ndarray:
+        return np.flatnonzero(~self.blocked_flat)
+
+    @property
+    def n_free(self) -> int:
+        return int(self.free_cells.size)
+
+    @property
+    def torus(self) -> bool:
+        return self.topology == "torus"
+
+    # -- moves -----------------------------------------------------------------------
+    def move(self, cell: int, action: int) -> int | None:
+        """The cell reached by ``action`` from ``cell``, ignoring obstacles.
+
+        None when the move leaves a bounded grid.
+        """
+        dx, dy = DELTAS[action]
+        x, y = self.coords(cell)
+        x, y = x + dx, y + dy
+        if self.torus:
+            x %= self.width
+            y %= self.height
+        elif not (0 <= x < self.width and 0 <= y < self.height):
+            return None
+        return y * self.width + x
+
+    @cached_property
+    def _move_table(self) -> np.ndarray:
+        """``table[cell, action]``: the free cell reached, or -1 (obstacle or border)."""
+        table = np.full((self.n_cells, len(ACTIONS)), -1, dtype=np.int64)
+        for cell in range(self.n_cells):
+            for action in ACTIONS:
+                target = self.move(cell, action)
+                if target is not None and not self.blocked_flat[target]:
+                    table[cell, action] = target
+        return table
+
+    def target(self, cell: int, action: int) -> int:
+        """The free cell ``action`` leads to from ``cell``, or -1 if it is blocked."""
+        return int(self._move_table[cell, action])
+
+    @cached_property
+    def _neighbours(self) -> tuple[tuple[int, ...], ...]:
+        moves = self._move_table[:, 1:]
+        return tuple(tuple(int(c) for c in row if c >= 0) for row in moves)
+
+    def neighbours(self, cell: int) -> tuple[int, ...]:
+        """Free 4-neighbours of ``cell`` in N, E, S, W order (the paper's A(x))."""
+        return self._neighbours[cell]
+
+    def blocked_sides(self, cell: int) -> int:
+        """How many of the 4 sides are an obstacle or (bounded) the border."""
+        return 4 - len(self._neighbours[cell])
+
+    # -- geometry --------------------------------------------------------------------
+    def offset(self, a: int, b: int) -> tuple[int, int]:
+        """The (dx, dy) from a to b, the shortest one on a torus."""
+        ax, ay = self.coords(a)
+        bx, by = self.coords(b)
+        dx, dy = bx - ax, by - ay
+        if self.torus:
+            dx = (dx + self.width // 2) % self.width - self.width // 2
+            dy = (dy + self.height // 2) % self.height - self.height // 2
+        return dx, dy
+
+    def euclid(self, a: int, b: int) -> float:
+        dx, dy = self.offset(a, b)
+        return float(np.hypot(dx, dy))
+
+    def sight_offsets(self, radius: float) -> np.ndarray:
+        """Integer (dx, dy) pairs with dx^2 + dy^2 <= radius^2, the perceptive disc."""
+        r = int(np.floor(radius))
+        span = np.arange(-r, r + 1)
+        dx, dy = np.meshgrid(span, span, indexing="xy")
+        inside = dx * dx + dy * dy <= radius * radius + 1e-9
+        return np.stack([dx[inside], dy[inside]], axis=1)
+
+    def cells_within(self, cell: int, radius: float) -> np.ndarray:
+        """Cells (free or not) within Euclidean ``radius`` of ``cell``; torus-aware."""
+        return self.sight_table(radius)[cell]
+
+    def sight_table(self, radius: float) -> tuple[np.ndarray, ...]:
+        """Per cell, the array of cells within ``radius`` (cached per radius)."""
+        key = round(float(radius), 9)
+        cache = self.__dict__.setdefault("_sight_cache", {})
+        if key not in cache:
+            cache[key] = self._build_sight_table(radius)
+        return cache[key]
+
+    def _build_sight_table(self, radius: float) -> tuple[np.ndarray, ...]:
+        offsets = self.sight_offsets(radius)
+        xs = np.arange(self.n_cells) % self.width
+        ys = np.arange(self.n_cells) // self.width
+        tx = xs[:, None] + offsets[None, :, 0]
+        ty = ys[:, None] + offsets[None, :, 1]
+        if self.torus:
+            cells = (ty % self.height) * self.width + (tx % self.width)
+            return tuple(np.unique(row) for row in cells)
+        inside = (tx >= 0) & (tx < self.width) & (ty >= 0) & (ty < self.height)
+        cells = ty * self.width + tx
+        return tuple(np.sort(row[mask]) for row, mask in zip(cells, inside))
+
+    # -- path distances --------------------------------------------------------------
+    @cached_property
+    def distance_table(self) -> np.ndarray:
+        """All-pairs shortest-path lengths over free cells (int32, UNREACHABLE if none).
+
+        Computed once per map with scipy's csgraph BFS; rows of obstacle cells are all
+        UNREACHABLE except the zero diagonal.
+        """
+        rows, cols = [], []
+        for cell in self.free_cells:
+            for nb in self._neighbours[cell]:
+                rows.append(cell)
+                cols.append(nb)
+        data = np.ones(len(rows), dtype=np.float64)
+        graph = csr_matrix((data, (rows, cols)), shape=(self.n_cells, self.n_cells))
+        dist = shortest_path(graph, method="D", unweighted=True, directed=False)
+        table = np.where(np.isfinite(dist), dist, UNREACHABLE).astype(np.int32)
+        table.setflags(write=False)
+        return table
+
+    @cached_property
+    def distance_rows(self) -> list[list[int]]:
+        """``distance_table`` as nested Python lists, for scalar look-ups in hot loops.
+
+        Indexing a list of ints is several times cheaper than indexing a numpy array
+        for one element, and the world's evader model does a few dozen per tick.
+        """
+        return self.distance_table.tolist()
+
+    @cached_property
+    def xy(self) -> tuple[tuple[int, int], ...]:
+        """``(x, y)`` of every cell, precomputed for per-element geometry in hot loops."""
+        return tuple((c % self.width, c // self.width) for c in range(self.n_cells))
+
+    def distance(self, a: int, b: int) -> int:
+        return int(self.distance_table[a, b])
+
+    def step_towards(self, cell: int, goal: int, avoid: frozenset[int] = frozenset()) -> int:
+        """The action whose free target is closest (by path) to ``goal``.
+
+        Staying is an option, so the result never increases the distance. Ties go to
+        the lower action number, so every robot computes the same step. Cells in
+        ``avoid`` (for example occupied by other agents) are not entered.
+        """
+        row = self.distance_table[:, goal]
+        best_action, best = STAY, row[cell]
+        for action in ACTIONS[1:]:
+            target = self._move_table[cell, action]
+            if target < 0 or target in avoid:
+                continue
+            if row[target] < best:
+                best_action, best = action, row[target]
+        return best_action
