@@ -89,8 +89,12 @@ mend_wheels() {
   "$venv/bin/python" "$root/scripts/lib/mend_wheel_cmake.py" "$venv"
 }
 
+# What a build depends on: everything under src/ except the Python modules of the
+# ament_python packages, which --symlink-install links in place (editing or adding one
+# needs no rebuild).
 source_tree_hash() {
-  (cd "$root" && find src -type f ! -path '*/__pycache__/*' ! -name '*.pyc' -print0 \
+  (cd "$root" && find src -type f ! -path '*/__pycache__/*' ! -name '*.pyc' \
+     ! -regex 'src/\([^/]*\)/\1/.*\.py' -print0 \
      | sort -z | xargs -0 sha256sum | sha256sum | cut -d' ' -f1)
 }
 
@@ -129,8 +133,12 @@ if [ -z "\${PURSUIT_ENV_SOURCED:-}" ]; then
   export RMW_IMPLEMENTATION="\${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
   # One machine by default; set SUBNET (and a shared ROS_DOMAIN_ID) to run across hosts.
   export ROS_AUTOMATIC_DISCOVERY_RANGE="\${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
+  # colcon's setup files read unset variables: source them without nounset.
+  case \$- in *u*) _pursuit_nounset=1; set +u ;; *) _pursuit_nounset= ;; esac
   # shellcheck disable=SC1091
   . "$root/install/setup.bash"
+  [ -n "\$_pursuit_nounset" ] && set -u
+  unset _pursuit_nounset
 fi
 EOF
   mv "$tmp" "$env_file"

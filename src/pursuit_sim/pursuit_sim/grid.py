@@ -156,7 +156,7 @@ class Grid:
             return tuple(np.unique(row) for row in cells)
         inside = (tx >= 0) & (tx < self.width) & (ty >= 0) & (ty < self.height)
         cells = ty * self.width + tx
-        return tuple(np.sort(row[mask]) for row, mask in zip(cells, inside))
+        return tuple(np.sort(row[mask]) for row, mask in zip(cells, inside, strict=True))
 
     # -- path distances --------------------------------------------------------------
     @cached_property

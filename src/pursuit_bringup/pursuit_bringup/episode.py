@@ -1,0 +1,144 @@
+"""The headless runner: one episode through the same cores as the ROS graph, in one process.
+
+Each tick follows the lockstep protocol of architecture.md step by step, with the same
+calls in the same order as the nodes make them, so a seeded headless run gives exactly
+the trajectory of the same run over ROS:
+
+0. captures at the end of the previous tick reach the robots and the coordinator;
+1. the world hands out state(t) and every robot's observation(t);
+2. each online robot senses: its sightings(t) and attributes(t);
+3. the coordinator merges every sighting(t) and forms teams(t);
+4. each online robot merges every sighting(t) and decides its action(t);
+5. the world applies the actions, moves the evaders, resolves captures.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+from pursuit_coordinator.attributes import PredatorAttributes, Team
+from pursuit_coordinator.coordinator import Coordinator
+from pursuit_coordinator.evaders import EvaderRegistry, EvaderReport, coordinator_rng
+from pursuit_predator.brain import MapContext, PredatorBrain
+from pursuit_predator.memory import Sighting
+from pursuit_sim.events import TickResult
+from pursuit_sim.metrics import EpisodeMetrics
+from pursuit_sim.summary import episode_summary
+from pursuit_sim.world import World
+
+from .run_config import RunConfig
+
+
+@dataclass
+class EpisodeLog:
+    """What a figure or a replay needs: per-tick cells, teams and captures."""
+
+    width: int
+    height: int
+    blocked: list[list[bool]]
+    evader_types: list[int]
+    predator_cells: list[list[int]] = field(default_factory=list)
+    evader_cells: list[list[int]] = field(default_factory=list)
+    teams: list[dict[int, list[int]]] = field(default_factory=list)
+    captures: list[dict[str, Any]] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        out = asdict(self)
+        out["teams"] = [{str(k): v for k, v in t.items()} for t in self.teams]
+        return out
+
+
+def reports_from(sightings: Sequence[Sighting], width: int) -> list[EvaderReport]:
+    """Robot sightings as the coordinator's reports (cells as (x, y))."""
+    return [EvaderReport(s.predator_id, s.evader_id, s.evader_type,
+                         (s.cell % width, s.cell // width), s.tick) for s in sightings]
+
+
+def team_map(teams: Sequence[Team]) -> dict[int, tuple[int, ...]]:
+    return {t.evader_id: tuple(t.members) for t in teams}
+
+
+class HeadlessEpisode:
+    """One seeded episode, stepped tick by tick (``run`` drives it to its end)."""
+
+    def __init__(self, config: RunConfig):
+        self.config = config.validate()
+        self.world = World(config.world)
+        self.metrics = EpisodeMetrics.for_config(config.world)
+        grid = self.world.grid
+        context = MapContext.build(grid, config.predator)
+        weights = config.world.weights
+        self.brains = [PredatorBrain(i, grid, config.predator, weights, context)
+                       for i in range(config.world.n_predators)]
+        self.coordinator = Coordinator(config.coordinator, coordinator_rng(config.seed))
+        self.registry = EvaderRegistry()
+        self.teams: list[Team] = []
+        self.log = EpisodeLog(grid.width, grid.height, grid.blocked.tolist(),
+                              list(self.world.evader_types))
+        self._log_cells()
+
+    @property
+    def done(self) -> bool:
+        return self.metrics.done
+
+    def step(self) -> TickResult:
+        """One tick of the protocol (steps 1 to 5 of the module docstring)."""
+        world, tick = self.world, self.world.tick
+        online = [i for i, up in enumerate(world.online) if up]
+        cells = world.predator_cells
+        observations = [world.observe(i) for i in range(len(self.brains))]
+        own: dict[int, list[Sighting]] = {}
+        attributes: dict[tuple[int, int], PredatorAttributes] = {}
+        for i in online:
+            own[i] = self.brains[i].observe(tick, cells, observations[i])
+            for a in self.brains[i].attributes(tick):
+                attributes[(a.predator_id, a.evader_id)] = PredatorAttributes(**asdict(a))
+        everything = [s for i in online for s in own[i]]
+        self.registry.merge(reports_from(everything, world.grid.width))
+        self.teams = self.coordinator.step(tick, self.registry.infos(), attributes, online)
+        teams = team_map(self.teams)
+        actions = {}
+        for i in online:
+            self.brains[i].merge_sightings(everything)
+            actions[i], _ = self.brains[i].decide(tick, teams)
+        result = world.step(actions, teams)
+        self.metrics.record(result)
+        self.deliver_captures(result)
+        self._log_tick(teams, result)
+        return result
+
+    def deliver_captures(self, result: TickResult) -> None:
+        """Step 0 of the next tick: every party learns of the captures."""
+        for event in result.captures:
+            self.coordinator.on_capture(event.tick, event.evader_id)
+            self.registry.forget(event.evader_id)
+            for brain in self.brains:
+                brain.record_capture(event.evader_id, event.tick)
+
+    def run(self, progress: Callable[[HeadlessEpisode], None] | None = None) -> dict[str, Any]:
+        while not self.done:
+            self.step()
+            if progress is not None:
+                progress(self)
+        return self.summary()
+
+    def summary(self) -> dict[str, Any]:
+        offline = [i for i, up in enumerate(self.world.online) if not up]
+        return episode_summary(self.metrics, self.config.to_dict(), runner="headless",
+                               width=self.world.grid.width, offline_predators=offline)
+
+    def _log_cells(self) -> None:
+        self.log.predator_cells.append(list(self.world.predator_cells))
+        self.log.evader_cells.append(list(self.world.evader_cells))
+
+    def _log_tick(self, teams: Mapping[int, tuple[int, ...]], result: TickResult) -> None:
+        self._log_cells()
+        self.log.teams.append({e: list(m) for e, m in teams.items()})
+        self.log.captures.extend(c.to_dict() for c in result.captures)
+
+
+def run_headless(config: RunConfig) -> dict[str, Any]:
+    """Run one episode to its end and return its summary."""
+    return HeadlessEpisode(config).run()

@@ -1,0 +1,151 @@
+"""The command-line options shared by ``run_pursuit.sh`` and the headless runner.
+
+Defaults are the paper's setting (36 x 25 torus, 10 predators, 4 evaders of types
+I..IV, association-rule teams). A bad value stops the program with one line that names
+the option and what it allows, never a usage dump or a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import replace
+from typing import NoReturn
+
+from pursuit_coordinator.params import STRATEGIES
+from pursuit_sim.config import EVADER_POLICIES, MAX_OBSTACLE_RATIO, WorldConfig
+from pursuit_sim.grid import TOPOLOGIES
+
+from .run_config import DEFAULT_MOTION, MOTIONS, RunConfig
+
+# World/run field -> the option that sets it, so a validation error names the option.
+OPTION_OF_FIELD = {
+    "width": "--width", "height": "--height", "topology": "--topology",
+    "obstacle_ratio": "--obstacle-ratio", "n_predators": "--predators",
+    "n_evaders": "--evaders", "evader_types": "--evader-types",
+    "evader_policy": "--evader-policy", "radius": "--radius", "strategy": "--strategy",
+    "motion": "--motion", "max_ticks": "--ticks", "seed": "--seed",
+}
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse, but an error is one line on stderr and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: {message}\n")
+
+
+def _int_at_least(low: int):
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"must be an integer >= {low}, got {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"must be an integer >= {low}, got {value}")
+        return value
+    return parse
+
+
+def _ratio(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not 0.0 <= value <= MAX_OBSTACLE_RATIO:
+        raise argparse.ArgumentTypeError(
+            f"must be a number in [0, {MAX_OBSTACLE_RATIO}], got {text!r}")
+    return value
+
+
+def _radius(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be a number > 0, got {text!r}")
+    return value
+
+
+def _types(text: str) -> tuple[int, ...]:
+    try:
+        values = tuple(int(t) for t in text.split(",") if t.strip())
+    except ValueError:
+        values = ()
+    if not values or any(v not in (1, 2, 3, 4) for v in values):
+        raise argparse.ArgumentTypeError(
+            f"must be a comma list of evader types from 1,2,3,4, got {text!r}")
+    return values
+
+
+def add_run_options(parser: argparse.ArgumentParser) -> None:
+    """The options of a pursuit run; defaults from the cores' own defaults."""
+    w = WorldConfig()
+    add = parser.add_argument
+    add("--width", type=_int_at_least(3), default=w.width,
+        help="grid columns (default %(default)s)")
+    add("--height", type=_int_at_least(3), default=w.height,
+        help="grid rows (default %(default)s)")
+    add("--topology", choices=TOPOLOGIES, default=w.topology, help="default %(default)s")
+    add("--obstacle-ratio", type=_ratio, default=w.obstacle_ratio,
+        help="share of cells that are obstacles, 0..0.6 (default %(default)s)")
+    add("--predators", type=_int_at_least(1), default=w.n_predators, help="default %(default)s")
+    add("--evaders", type=_int_at_least(1), default=w.n_evaders, help="default %(default)s")
+    add("--evader-types", type=_types, default=None,
+        help="comma list of types 1..4, one per evader (default 1,2,3,4 repeated)")
+    add("--evader-policy", choices=EVADER_POLICIES, default=w.evader_policy,
+        help="default %(default)s")
+    add("--radius", type=_radius, default=w.radius,
+        help="alert radius in cells (default %(default)s)")
+    add("--strategy", choices=STRATEGIES, default="association",
+        help="team formation (default %(default)s)")
+    add("--motion", choices=MOTIONS, default=DEFAULT_MOTION, help="default %(default)s")
+    add("--ticks", type=_int_at_least(1), default=w.max_ticks,
+        help="tick limit; an episode that reaches it is censored (default %(default)s)")
+    add("--seed", type=_int_at_least(0), default=w.seed, help="default %(default)s")
+
+
+def run_config_from_args(args: argparse.Namespace) -> RunConfig:
+    """Build and validate the RunConfig; ValueError names the offending option."""
+    base = RunConfig()
+    n_evaders = args.evaders
+    types = args.evader_types or ()
+    if types and len(types) != n_evaders:
+        raise ValueError(f"--evader-types: needs one type per evader ({n_evaders}), "
+                         f"got {len(types)}")
+    config = base.with_world(
+        width=args.width, height=args.height, topology=args.topology,
+        obstacle_ratio=args.obstacle_ratio, n_predators=args.predators, n_evaders=n_evaders,
+        evader_types=types, evader_policy=args.evader_policy, radius=args.radius,
+        max_ticks=args.ticks, seed=args.seed)
+    config = replace(config, motion=args.motion,
+                     coordinator=replace(base.coordinator, strategy=args.strategy))
+    try:
+        return config.validate()
+    except ValueError as error:
+        raise ValueError(_name_option(str(error))) from None
+
+
+def _name_option(message: str) -> str:
+    """Prefix a core's validation message with the option that sets the field."""
+    for field_name, option in OPTION_OF_FIELD.items():
+        if message.startswith(field_name + " ") or message.startswith(field_name + ":"):
+            return f"{option}: {message}"
+    return message
+
+
+def parse_run_args(prog: str, argv: list[str] | None = None,
+                   extra: callable = None) -> tuple[argparse.Namespace, RunConfig]:
+    """Parse argv into (namespace, RunConfig), exiting with one line on a bad value."""
+    parser = OneLineParser(prog=prog, description="Run one pursuit episode.")
+    add_run_options(parser)
+    if extra is not None:
+        extra(parser)
+    args = parser.parse_args(argv)
+    try:
+        return args, run_config_from_args(args)
+    except ValueError as error:
+        print(f"{prog}: {error}", file=sys.stderr)
+        raise SystemExit(2) from None

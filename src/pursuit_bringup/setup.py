@@ -1,0 +1,27 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = "pursuit_bringup"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name + "/config", glob("config/*.yaml")),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="Pursuit stack maintainers",
+    maintainer_email="maintainers@users.noreply.github.com",
+    description="Running pursuits: run options, headless runner, recorder, launcher, figures.",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "headless = pursuit_bringup.headless:main",
+        ],
+    },
+)

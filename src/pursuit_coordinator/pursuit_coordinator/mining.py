@@ -1,0 +1,143 @@
+"""Association-rule mining over D_Ej with mlxtend, and the paper's rule classes.
+
+minsupport = R_Ej / |D_Ej| (the smallest team that can capture E_j must be a big
+itemset) and minconfidence = max(0.5, C). The paper writes max(0.5, max C_ij); the
+spec makes C a parameter (default 0.5), which we follow.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import pandas as pd
+from mlxtend.frequent_patterns import apriori, association_rules, fpgrowth
+
+from .discretise import ITEMS, item_sort_key
+
+# Thresholds are compared with a hair of slack so that support = count / n equals
+# R / n even where an implementation sums floats in another order.
+_SLACK = 1e-9
+
+FORMER_ITEMS = frozenset(i for i in ITEMS if i[0] in "abe")  # k1, k2, k5
+BACK_ITEMS = frozenset(i for i in ITEMS if i[0] in "cd")  # k3, k4
+GOOD_CONSEQUENT = frozenset({"c2", "c3", "d2", "d3"})
+BAD_CONSEQUENT = frozenset({"c1", "d1"})
+_MINERS = {"apriori": apriori, "fpgrowth": fpgrowth}
+
+
+@dataclass(frozen=True)
+class Rule:
+    """antecedent => consequent with its support and confidence (fractions)."""
+
+    antecedent: frozenset[str]
+    consequent: frozenset[str]
+    support: float
+    confidence: float
+
+    @cached_property
+    def text(self) -> str:
+        """The paper's notation, e.g. "a1^b2^e1 => c3^d2" (items in a1..f2 order)."""
+        return f"{_join(self.antecedent)} => {_join(self.consequent)}"
+
+    def matches(self, transaction: frozenset[str]) -> bool:
+        """True when the transaction holds the whole antecedent."""
+        return self.antecedent <= transaction
+
+
+def _join(items: Iterable[str]) -> str:
+    return "^".join(sorted(items, key=item_sort_key))
+
+
+def thresholds(
+    evader_type: int, n_transactions: int, c: float = 0.5, floor: float = 0.5
+) -> tuple[float, float]:
+    """(minsupport, minconfidence) = (R / |D|, max(floor, C)); needs |D| >= R >= 1."""
+    if evader_type < 1 or n_transactions < evader_type:
+        raise ValueError(
+            f"need 1 <= R <= |D|, got R={evader_type}, |D|={n_transactions}"
+        )
+    return evader_type / n_transactions, max(floor, c)
+
+
+def one_hot(transactions: Sequence[frozenset[str]]) -> pd.DataFrame:
+    """Boolean DataFrame, one row per transaction, one column per item a1..f2."""
+    unknown = set().union(*transactions) - set(ITEMS) if transactions else set()
+    if unknown:
+        raise ValueError(f"unknown item(s) {sorted(unknown)}; items are {', '.join(ITEMS)}")
+    data = [[item in t for item in ITEMS] for t in transactions]
+    return pd.DataFrame(data, columns=list(ITEMS), dtype=bool)
+
+
+def mine_rules(
+    transactions: Sequence[frozenset[str]],
+    min_support: float,
+    min_confidence: float,
+    algorithm: str = "apriori",
+) -> list[Rule]:
+    """All rules with support >= min_support and confidence >= min_confidence.
+
+    Sorted by confidence desc, support desc, then text, so that equal inputs give
+    equal outputs whatever order mlxtend returns.
+    """
+    if algorithm not in _MINERS:
+        raise ValueError(f"unknown mining algorithm {algorithm!r}; use apriori or fpgrowth")
+    if not transactions:
+        return []
+    frame = one_hot(transactions)
+    min_support = min(1.0, max(min_support - _SLACK, _SLACK))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", (DeprecationWarning, RuntimeWarning))
+        itemsets = _MINERS[algorithm](frame, min_support=min_support, use_colnames=True)
+        if itemsets.empty or int(itemsets["itemsets"].map(len).max()) < 2:
+            return []
+        found = association_rules(
+            itemsets,
+            num_itemsets=len(frame),
+            metric="confidence",
+            min_threshold=max(0.0, min_confidence - _SLACK),
+            return_metrics=["support", "confidence"],
+        )
+    rules = [
+        Rule(frozenset(a), frozenset(c), float(s), float(conf))
+        for a, c, s, conf in zip(
+            found["antecedents"], found["consequents"], found["support"], found["confidence"],
+            strict=True,
+        )
+    ]
+    return sort_rules(rules)
+
+
+def sort_rules(rules: Iterable[Rule]) -> list[Rule]:
+    """Deterministic order: confidence desc, support desc, text asc."""
+    return sorted(rules, key=lambda r: (-round(r.confidence, 12), -round(r.support, 12), r.text))
+
+
+def is_interesting(rule: Rule) -> bool:
+    """Antecedent only k1, k2, k5 items (a*, b*, e*), consequent only c2, c3, d2, d3."""
+    return rule.antecedent <= FORMER_ITEMS and rule.consequent <= GOOD_CONSEQUENT
+
+
+def is_uninteresting(rule: Rule, scope: str = "former") -> bool:
+    """Consequent holds c1 or d1.
+
+    scope "former" (default) also asks for the paper's rule shape: antecedent only
+    k1, k2, k5 items, consequent only k3, k4 items. scope "any": the consequent
+    alone decides (the spec's sentence read literally).
+    """
+    if not rule.consequent & BAD_CONSEQUENT:
+        return False
+    if scope == "any":
+        return True
+    return rule.antecedent <= FORMER_ITEMS and rule.consequent <= BACK_ITEMS
+
+
+def classify(rules: Iterable[Rule], scope: str = "former") -> tuple[list[Rule], list[Rule]]:
+    """Split into (interesting, uninteresting), each keeping the input order."""
+    rules = list(rules)
+    return (
+        [r for r in rules if is_interesting(r)],
+        [r for r in rules if is_uninteresting(r, scope)],
+    )

@@ -1,0 +1,177 @@
+"""The brain of one predator: what the predator node and a headless runner both drive.
+
+Per tick, in the order of the lockstep protocol (architecture.md):
+
+1. ``observe(tick, predator_cells, visible_evaders)``: the public poses update the
+   searching expectation; the robot's own sightings are stored and returned to send;
+2. ``merge_sightings(...)``: every other robot's sightings of this tick;
+3. ``attributes(tick)``: the RobotAttributes to send for every remembered evader;
+4. ``decide(tick, teams)``: the action (and the target cell, when in a team).
+
+Between ticks, ``record_capture`` reports the world's capture events. The brain holds
+no randomness: every choice is a deterministic function of its inputs, so robots fed the
+same messages compute consistent targets for each other.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+
+from pursuit_sim.capture_probability import DEFAULT_WEIGHTS, CaptureWeights
+from pursuit_sim.grid import Grid
+from pursuit_sim.perception import SightTable
+
+from .attributes import AttributeModel, RobotAttributes
+from .expectation import ExpectationMap, SightIndex, search_action
+from .forecast import forecast_all
+from .greedy import split_occupied, step_towards
+from .memory import Sighting, SightingMemory
+from .params import PredatorParams
+from .targets import assign_all_targets
+
+Teams = Mapping[int, Sequence[int]]
+
+
+@dataclass(frozen=True)
+class MapContext:
+    """Per-map tables (sight, padded sight index, potential field, diameter).
+
+    Read-only, so the brains of one headless run can share one instead of each
+    building its own.
+    """
+
+    grid: Grid
+    params: PredatorParams
+    sight: SightTable
+    index: SightIndex
+    model: AttributeModel
+
+    @classmethod
+    def build(cls, grid: Grid, params: PredatorParams) -> MapContext:
+        sight = SightTable(grid, params.radius, params.sight_through_obstacles)
+        return cls(grid, params, sight, SightIndex(sight), AttributeModel(grid, params))
+
+
+class PredatorBrain:
+    """One robot: searching expectation, sightings, attributes and motion."""
+
+    def __init__(self, predator_id: int, grid: Grid, params: PredatorParams | None = None,
+                 weights: CaptureWeights = DEFAULT_WEIGHTS,
+                 context: MapContext | None = None):
+        self.predator_id = int(predator_id)
+        self.grid = grid
+        self.params = (params or PredatorParams()).validate()
+        if context is not None and (context.grid is not grid or context.params != self.params):
+            raise ValueError("context must be built for the same grid and params")
+        self.context = context or MapContext.build(grid, self.params)
+        self.weights = weights
+        self.expectation = ExpectationMap(grid, self.context.index)
+        self.memory = SightingMemory()
+        self.predator_cells: dict[int, int] = {}
+        self.penalties = 0.0
+        self.team: int | None = None  # evader id of the team this robot is in
+        self._updated_tick: int | None = None
+        self._joined = 0  # tick at which this robot joined its current team
+        self._captured: dict[int, int] = {}  # evader id -> latest capture tick
+
+    # -- inputs --------------------------------------------------------------------------
+    @property
+    def cell(self) -> int:
+        return self.predator_cells[self.predator_id]
+
+    @property
+    def busy(self) -> bool:
+        return self.team is not None
+
+    def observe(self, tick: int, predator_cells: Mapping[int, int] | Sequence[int],
+                visible_evaders: Iterable[tuple[int, int, int]]) -> list[Sighting]:
+        """Take the tick's poses and own view ``(evader_id, type, cell)``; return the
+        sightings to broadcast. The expectation advances once per tick."""
+        if not isinstance(predator_cells, Mapping):
+            predator_cells = dict(enumerate(predator_cells))
+        self.predator_cells = {int(k): int(v) for k, v in predator_cells.items()}
+        if self.predator_id not in self.predator_cells:
+            raise ValueError(f"predator_cells must include predator {self.predator_id}")
+        if self._updated_tick != tick:
+            self.expectation.update(self.predator_cells.values())
+            self._updated_tick = tick
+        own = [Sighting(int(e), int(t), int(c), int(tick), self.predator_id)
+               for e, t, c in visible_evaders]
+        self.memory.merge(own)
+        return own
+
+    def merge_sightings(self, sightings: Iterable[Sighting]) -> None:
+        self.memory.merge(sightings)
+
+    def record_capture(self, evader_id: int, tick: int) -> None:
+        """Evader ``evader_id`` was captured at the end of ``tick`` (and relocated)."""
+        self.memory.forget(evader_id, tick)
+        self._captured[evader_id] = int(tick)
+
+    # -- outputs -------------------------------------------------------------------------
+    def attributes(self, tick: int) -> list[RobotAttributes]:
+        """Attributes for every remembered evader, by evader id (``tick`` is the
+        protocol's; busy is the membership of the last ``decide``)."""
+        del tick
+        model, cell = self.context.model, self.cell
+        return [model.for_evader(self.predator_id, cell, s.evader_id, s.cell, self.busy,
+                                 self.penalties)
+                for s in self.memory.known()]
+
+    def decide(self, tick: int, teams: Teams) -> tuple[int, int | None]:
+        """(action, target cell) for this tick; target None while searching."""
+        self._update_team(tick, teams)
+        known = self.memory.known()
+        if self.team is None or self.team not in self.memory:
+            return self._search(tick, known), None
+        forecasts = self._forecasts(known)
+        target = self._targets(teams, known, forecasts).get(self.predator_id)
+        if target is None:
+            return self._search(tick, known), None
+        ahead = [forecasts[s.evader_id] for s in known if s.tick == tick]
+        hard, soft = split_occupied(self.predator_id, self.predator_cells, ahead)
+        return step_towards(self.grid, self.cell, target, hard, soft), target
+
+    def plan(self, teams: Teams) -> dict[int, int]:
+        """Every team member's target as this robot computes it (the same on every
+        robot with the same memory and poses); for checks and visualisation."""
+        known = self.memory.known()
+        return self._targets(teams, known, self._forecasts(known))
+
+    # -- helpers -------------------------------------------------------------------------
+    def _forecasts(self, known: Sequence[Sighting]) -> dict[int, int]:
+        return forecast_all(self.grid, self.context.sight, known, self.predator_cells.values(),
+                            self.params.forecast_model, self.weights)
+
+    def _targets(self, teams: Teams, known: Sequence[Sighting],
+                 forecasts: Mapping[int, int]) -> dict[int, int]:
+        evader_cells = {s.evader_id: s.cell for s in known}
+        return assign_all_targets(self.grid, teams, self.predator_cells, forecasts,
+                                  evader_cells, self.context.sight, self.params)
+
+    def _search(self, tick: int, known: Sequence[Sighting]) -> int:
+        """Local-max search; never into a cell held now by another predator or by an
+        evader seen this tick (stricter than the hard/soft split: a stall costs little)."""
+        occupied = {c for pid, c in self.predator_cells.items() if pid != self.predator_id}
+        occupied.update(s.cell for s in known if s.tick == tick)
+        p = self.params
+        return search_action(self.expectation, self.cell, occupied, p.fallback,
+                             p.fallback_threshold)
+
+    def _update_team(self, tick: int, teams: Teams) -> None:
+        """Track membership; a team left without a capture of its evader since we joined
+        accrues a penalty: the exit penalty if the old team goes on without us, the
+        failure penalty if it is gone. Several teams listing us: the lowest evader id."""
+        mine = [eid for eid in sorted(teams) if self.predator_id in teams[eid]]
+        new = mine[0] if mine else None
+        old = self.team
+        if old == new:
+            return
+        if old is not None and self._captured.get(old, -1) < self._joined:
+            if old in teams:
+                self.penalties += self.params.exit_penalty
+            else:
+                self.penalties += self.params.failure_penalty
+        self.team = new
+        self._joined = int(tick)

@@ -1,0 +1,133 @@
+"""The searching expectation v(x, t) and the local-max search of spec section 2.
+
+Every robot keeps its own copy of v, updated from the public predator poses only, so the
+copies are identical without sending maps. The update rule is our reconstruction, the
+spec's reading of the paper (its equation was lost):
+
+* v = 1 on free cells and 0 on obstacles at start;
+* each tick, v = 0 inside every predator's perceptive area; elsewhere
+  ``v = min(1, v + max(dN, 1) / N_X)``, dN the free cells seen this tick that were not
+  seen the tick before (over the union of all predators' areas, as the spec reads
+  the paper's per-predator dN_Ri), N_X the number of free cells.
+
+The perceptive area is the world's own ``pursuit_sim.perception.SightTable`` (radius and
+line-of-sight rule as the world's), so a robot zeroes exactly the cells predators see.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Collection, Iterable
+
+import numpy as np
+
+from pursuit_sim.grid import ACTIONS, STAY, Grid
+from pursuit_sim.perception import SightTable
+
+from .greedy import step_towards
+
+
+class SightIndex:
+    """Per cell, the cells it sees, as one padded (n_cells, K) index array.
+
+    Built once per map from the world's sight table, so G for any set of cells is one
+    fancy-index and one sum; padding points at an extra always-zero slot ``n_cells``.
+    """
+
+    def __init__(self, table: SightTable):
+        grid = table.grid
+        rows = [sorted(table.visible_from(c)) for c in range(grid.n_cells)]
+        width = max(1, max(len(row) for row in rows))
+        index = np.full((grid.n_cells, width), grid.n_cells, dtype=np.intp)
+        for cell, row in enumerate(rows):
+            index[cell, : len(row)] = row
+        index.setflags(write=False)
+        self.index = index
+        self.pad = grid.n_cells
+
+    def seen_mask(self, cells: Iterable[int]) -> np.ndarray:
+        """Boolean mask (n_cells + 1, pad slot last) of cells seen from any of ``cells``."""
+        mask = np.zeros(self.pad + 1, dtype=bool)
+        cells = np.fromiter(cells, dtype=np.intp)
+        if cells.size:
+            mask[self.index[cells].ravel()] = True
+        mask[self.pad] = False
+        return mask
+
+
+class ExpectationMap:
+    """v(x, t) over all cells, and G(y, t) = sum of v over the area seen from y."""
+
+    def __init__(self, grid: Grid, sight: SightIndex):
+        self.grid = grid
+        self.sight = sight
+        self.free = np.append(~grid.blocked_flat, False)
+        self.n_free = max(1, int(self.free.sum()))
+        # values[-1] is the pad slot: always 0, so padded sight rows sum correctly.
+        self.values = self.free.astype(np.float64)
+        self._seen = np.zeros(grid.n_cells + 1, dtype=bool)
+
+    @property
+    def v(self) -> np.ndarray:
+        """v(x, t) for the grid's cells (a read-only view)."""
+        view = self.values[:-1]
+        view.flags.writeable = False
+        return view
+
+    def update(self, predator_cells: Iterable[int]) -> int:
+        """Apply one tick with the predators at ``predator_cells``; return dN."""
+        seen = self.sight.seen_mask(predator_cells) & self.free
+        d_new = int(np.count_nonzero(seen & ~self._seen))
+        grow = max(d_new, 1) / self.n_free
+        values = self.values
+        np.minimum(values + grow, 1.0, out=values)
+        values[seen] = 0.0
+        values[~self.free] = 0.0
+        self._seen = seen
+        return d_new
+
+    def gain(self, cells: np.ndarray | Iterable[int]) -> np.ndarray:
+        """G(y, t) for every y in ``cells``."""
+        cells = np.asarray(cells, dtype=np.intp)
+        return self.values[self.sight.index[cells]].sum(axis=1)
+
+    def richest_cell(self, origin: int) -> int | None:
+        """The cell of largest v; ties: nearest by path from ``origin``, then lowest index.
+
+        None when every cell is 0 (nothing left to search).
+        """
+        v = self.values[:-1]
+        top = float(v.max())
+        if top <= 0.0:
+            return None
+        cands = np.flatnonzero(v >= top - 1e-12)
+        dist = self.grid.distance_table[origin, cands]
+        return int(cands[int(np.argmin(dist))])
+
+
+def search_action(expectation: ExpectationMap, cell: int, occupied: Collection[int],
+                  fallback: bool, threshold: float) -> int:
+    """The local-max step: the move (or stay) into the cell of largest G.
+
+    Candidates are staying and the free neighbours not in ``occupied``; ties go to the
+    lowest action number. With ``fallback`` (our extension) and a best G below
+    ``threshold``, step instead along a shortest path to the richest cell, so the
+    robot leaves a region that is already scouted.
+    """
+    actions, cells = _candidates(expectation.grid, cell, occupied)
+    gains = expectation.gain(cells)
+    best = int(np.argmax(gains))  # first maximum: the lowest action number
+    if fallback and gains[best] < threshold:
+        goal = expectation.richest_cell(cell)
+        if goal is not None and goal != cell:
+            return step_towards(expectation.grid, cell, goal, hard=occupied)
+    return actions[best]
+
+
+def _candidates(grid: Grid, cell: int, occupied: Collection[int]) -> tuple[list, list]:
+    actions, cells = [STAY], [cell]
+    for action in ACTIONS[1:]:
+        target = grid.target(cell, action)
+        if target >= 0 and target not in occupied:
+            actions.append(action)
+            cells.append(target)
+    return actions, cells

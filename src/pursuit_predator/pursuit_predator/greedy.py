@@ -1,0 +1,48 @@
+"""Greedy motion (spec section 4's baseline): one step along a shortest path.
+
+Local avoidance follows the world's move rule (evaders first, then predators in id
+order; a move into a cell occupied after earlier moves is refused): cells that will
+surely still be occupied when this robot moves (evaders, higher-id predators) are
+*hard*: never entered. Cells of lower-id predators are *soft*: they move first and may
+leave, so entering is allowed but a free cell at the same distance is preferred.
+Staying is always a candidate, so a step never increases the path length to the goal.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Collection, Mapping
+
+from pursuit_sim.grid import ACTIONS, STAY, Grid
+
+
+def step_towards(grid: Grid, cell: int, goal: int, hard: Collection[int] = (),
+                 soft: Collection[int] = ()) -> int:
+    """The action that brings ``cell`` closest (by path) to ``goal``.
+
+    Ranking: path distance of the reached cell, then not in ``soft``, then the lowest
+    action number (so every robot computes the same step).
+    """
+    row = grid.distance_rows
+    best_action = STAY
+    best_key = (row[cell][goal], cell in soft)
+    for action in ACTIONS[1:]:
+        target = grid.target(cell, action)
+        if target < 0 or target in hard:
+            continue
+        key = (row[target][goal], target in soft)
+        if key < best_key:
+            best_action, best_key = action, key
+    return best_action
+
+
+def split_occupied(predator_id: int, predator_cells: Mapping[int, int],
+                   evader_cells: Collection[int]) -> tuple[frozenset, frozenset]:
+    """(hard, soft) cells for ``predator_id`` under the world's id-order move rule."""
+    hard = set(evader_cells)
+    soft = set()
+    for pid, c in predator_cells.items():
+        if pid > predator_id:
+            hard.add(c)
+        elif pid < predator_id:
+            soft.add(c)
+    return frozenset(hard), frozenset(soft - hard)

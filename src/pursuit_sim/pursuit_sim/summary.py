@@ -1,0 +1,85 @@
+"""``summary.json``: the one record of an episode, the same schema from both runners.
+
+The world node writes it at the end of a ROS run and the headless runner prints it, so
+a run over ROS and a headless run of the same seed and config can be compared field by
+field (``trajectory_sha256`` included). The schema is documented in the README.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from .metrics import EpisodeMetrics
+
+SCHEMA = "pursuit-summary/1"
+
+
+def episode_summary(metrics: EpisodeMetrics, config: Mapping[str, Any], *,
+                    runner: str, width: int,
+                    dropped_messages: Mapping[str, int] | None = None,
+                    missed_actions: int = 0,
+                    offline_predators: Iterable[int] = ()) -> dict[str, Any]:
+    """The summary dict; ``config`` is the run's full configuration (RunConfig.to_dict)."""
+    base = metrics.summary()
+    world = config.get("world", {})
+    captures = [
+        {
+            "tick": c["tick"],
+            "evader": c["evader_id"],
+            "type": c["evader_type"],
+            "cell": list(divmod(c["cell"], width))[::-1],
+            "rule": c["rule"],
+            "team": c["team"],
+            "assigned": c["assigned"],
+            "reward": c["reward"],
+            "ticks_since_sighting": c["ticks_since_sighting"],
+        }
+        for c in base["captures"]
+    ]
+    return {
+        "schema": SCHEMA,
+        "runner": runner,
+        "seed": world.get("seed"),
+        "config": dict(config),
+        "ticks": base["ticks"],
+        "captures": captures,
+        "n_captures": base["n_captures"],
+        "capture_time": base["capture_time"],
+        "censored": base["censored"],
+        "total_reward": base["total_reward"],
+        "predator_moves": base["predator_moves"],
+        "pursuit_benefit": base["pursuit_benefit"],
+        "mean_sighting_to_capture": base["mean_sighting_to_capture"],
+        "rewards": base["rewards"],
+        "invalid_actions": base["invalid_actions"],
+        "trajectory_sha256": base["trajectory_hash"],
+        "dropped_messages": dict(sorted((dropped_messages or {}).items())),
+        "missed_actions": int(missed_actions),
+        "offline_predators": sorted(int(p) for p in offline_predators),
+    }
+
+
+# Fields that describe how a run went over the wire, not what happened in the world.
+TRANSPORT_FIELDS = ("runner", "dropped_messages", "missed_actions")
+
+
+def comparable(summary: Mapping[str, Any]) -> dict[str, Any]:
+    """The summary without transport fields: equal for equal trajectories."""
+    return {k: v for k, v in summary.items() if k not in TRANSPORT_FIELDS}
+
+
+def write_summary(summary: Mapping[str, Any], path: str | os.PathLike) -> Path:
+    """Write atomically (temp file + rename), so a reader never sees half a file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", dir=path.parent)
+    with os.fdopen(fd, "w", encoding="utf-8") as out:
+        json.dump(summary, out, indent=2, sort_keys=False)
+        out.write("\n")
+    os.replace(tmp, path)
+    return path
