@@ -57,7 +57,8 @@ def reports_from(sightings: Sequence[Sighting], width: int) -> list[EvaderReport
 
 
 def team_map(teams: Sequence[Team]) -> dict[int, tuple[int, ...]]:
-    return {t.evader_id: tuple(t.members) for t in teams}
+    """Teams as the nodes carry them: members ascending (TeamAssignment.msg)."""
+    return {t.evader_id: tuple(sorted(t.members)) for t in teams}
 
 
 class HeadlessEpisode:
@@ -110,12 +111,18 @@ class HeadlessEpisode:
         return result
 
     def deliver_captures(self, result: TickResult) -> None:
-        """Step 0 of the next tick: every party learns of the captures."""
+        """Step 0 of the next tick: every party learns of the captures.
+
+        ``event.tick`` is the world's count after the step, so the capture happened at
+        the end of protocol tick ``event.tick - 1``: sightings of that tick and before
+        are of the old position; from ``event.tick`` on they are of the relocated one.
+        """
         for event in result.captures:
-            self.coordinator.on_capture(event.tick, event.evader_id)
+            ended = event.tick - 1
+            self.coordinator.on_capture(ended, event.evader_id)
             self.registry.forget(event.evader_id)
             for brain in self.brains:
-                brain.record_capture(event.evader_id, event.tick)
+                brain.record_capture(event.evader_id, ended)
 
     def run(self, progress: Callable[[HeadlessEpisode], None] | None = None) -> dict[str, Any]:
         while not self.done:

@@ -1,6 +1,7 @@
 # An evader captured at the end of a tick.
 std_msgs/Header header
-uint32 tick                # the tick at whose end it was captured
+uint32 tick                # the world's tick count after the capturing step: the
+                           # capture is listed in WorldState(tick).captured_evaders
 uint16 evader_id
 uint8 evader_type          # 1..4
 Cell cell                  # where it was captured

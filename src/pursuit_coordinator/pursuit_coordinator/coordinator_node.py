@@ -1,0 +1,202 @@
+"""The coordinator node: team formation on the lockstep tick protocol.
+
+Its side of the protocol (architecture.md): on state(t) it learns the online robots and
+the captures of the previous tick; once it has every online robot's sightings(t) and
+attributes(t) (or at ``input_timeout``) it merges the sightings, forms the teams with
+the chosen strategy and publishes teams(t) with the strategy, the rule, its support and
+its confidence. The history persists in ``history_path`` across runs when set.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections import Counter
+
+import rclpy
+from pursuit_msgs.msg import (
+    AttributeArray,
+    SightingArray,
+    TeamAssignment,
+    TeamAssignmentArray,
+    WorldState,
+)
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from std_msgs.msg import Header
+
+from pursuit_sim.protocol import Deadline, TickInbox
+from pursuit_sim.ros_interface import (
+    PROTOCOL_QOS,
+    ParameterError,
+    Topics,
+    declare_dataclass,
+    declare_value,
+    finite,
+)
+
+from .attributes import PredatorAttributes, Team
+from .coordinator import Coordinator
+from .evaders import EvaderRegistry, EvaderReport, coordinator_rng
+from .history import History
+from .params import CoordinatorParams
+
+
+class CoordinatorNode(Node):
+    """Forms and publishes the teams of every tick."""
+
+    def __init__(self, **kwargs):
+        super().__init__("coordinator", **kwargs)
+        self.params = CoordinatorParams(**declare_dataclass(self, CoordinatorParams)).validate()
+        self.seed = declare_value(self, "seed", 0, "run seed (the coordinator's own stream)")
+        self.topics = Topics(declare_value(self, "prefix", "/pursuit", "topic prefix"))
+        self.input_timeout = declare_value(self, "input_timeout", 2.0, "s")
+        self.history_path = declare_value(self, "history_path", "", "history file")
+        self.exit_on_finish = declare_value(self, "exit_on_finish", True, "")
+        if not self.input_timeout > 0:
+            raise ParameterError(f"parameter input_timeout must be > 0, got {self.input_timeout}")
+        self.coordinator = Coordinator(self.params, coordinator_rng(self.seed), self._history())
+        self.registry = EvaderRegistry()
+        self.n_predators = 0
+        self.n_evaders = 0
+        self.tick: int | None = None
+        self.published_tick: int | None = None
+        self.online: list[int] = []
+        self.sightings: TickInbox[list[EvaderReport]] = TickInbox()
+        self.attributes: TickInbox[list[PredatorAttributes]] = TickInbox()
+        self.deadline = Deadline(self.input_timeout)
+        self.dropped: Counter = Counter()
+        self.finished = False
+        t = self.topics
+        self.teams_pub = self.create_publisher(TeamAssignmentArray, t.teams, PROTOCOL_QOS)
+        self.create_subscription(WorldState, t.world_state, self._on_state, PROTOCOL_QOS)
+        self.create_subscription(SightingArray, t.sightings, self._on_sightings, PROTOCOL_QOS)
+        self.create_subscription(AttributeArray, t.attributes, self._on_attributes, PROTOCOL_QOS)
+        self.create_timer(0.01, self._on_timer)
+        self.get_logger().info(f"coordinator: strategy {self.params.strategy}")
+
+    def _history(self) -> History:
+        if not self.history_path:
+            return History(self.params)
+        result = History.load(self.history_path, self.params)
+        if result.warning:
+            self.get_logger().warning(result.warning)
+        return result.history
+
+    # -- inputs ------------------------------------------------------------------------
+    def _on_state(self, message: WorldState) -> None:
+        if self.tick is not None and message.tick <= self.tick:
+            self._drop("stale", f"world state for tick {message.tick}")
+            return
+        self.n_predators, self.n_evaders = len(message.predators), len(message.evaders)
+        if message.finished:
+            self._finish(message.tick)
+            return
+        for evader_id in message.captured_evaders:
+            self.coordinator.on_capture(message.tick - 1, int(evader_id))
+            self.registry.forget(int(evader_id))
+        self.tick = message.tick
+        self.online = [p.id for p in message.predators if p.online]
+        self.sightings.open(self.tick, self.online)
+        self.attributes.open(self.tick, self.online)
+        self.deadline.start()
+        self._try_form()
+
+    def _on_sightings(self, message: SightingArray) -> None:
+        reports = []
+        for s in message.sightings:
+            if not 0 <= s.evader_id < max(self.n_evaders, 1) or s.evader_type not in (1, 2, 3, 4):
+                self._drop("invalid", f"sighting of evader {s.evader_id}")
+                return
+            reports.append(EvaderReport(message.predator_id, s.evader_id, s.evader_type,
+                                        (s.cell.x, s.cell.y), s.tick))
+        self._offer(self.sightings, message.tick, message.predator_id, reports, "sightings")
+
+    def _on_attributes(self, message: AttributeArray) -> None:
+        rows = []
+        for a in message.attributes:
+            if not 0 <= a.evader_id < max(self.n_evaders, 1) or not finite(
+                    a.force, a.cab, a.eligibility, a.cost):
+                self._drop("invalid", f"attributes for evader {a.evader_id}")
+                return
+            rows.append(PredatorAttributes(message.predator_id, a.evader_id, a.force, a.cab,
+                                           a.eligibility, a.path_length, a.cost, a.busy))
+        self._offer(self.attributes, message.tick, message.predator_id, rows, "attributes")
+
+    def _offer(self, inbox: TickInbox, tick: int, sender: int, item, what: str) -> None:
+        reason = inbox.offer(tick, sender, item, lambda s: 0 <= s < max(self.n_predators, 1))
+        if reason:
+            self._drop(reason, f"{what} for tick {tick} from predator {sender}")
+        self._try_form()
+
+    # -- the tick ----------------------------------------------------------------------
+    def _try_form(self, timed_out: bool = False) -> None:
+        tick = self.tick
+        if tick is None or self.published_tick == tick:
+            return
+        if not timed_out and not (self.sightings.complete and self.attributes.complete):
+            return
+        self.deadline.stop()
+        if timed_out:
+            missing = sorted(self.sightings.missing | self.attributes.missing)
+            self.get_logger().warning(f"tick {tick}: no input from predators {missing} within "
+                                      f"{self.input_timeout:g} s; forming teams without them")
+        for _, reports in self.sightings.in_order():
+            self.registry.merge(reports)
+        attributes = {(a.predator_id, a.evader_id): a
+                      for _, rows in self.attributes.in_order() for a in rows}
+        teams = self.coordinator.step(tick, self.registry.infos(), attributes, self.online)
+        self.teams_pub.publish(TeamAssignmentArray(
+            header=Header(stamp=self.get_clock().now().to_msg(), frame_id="map"),
+            tick=tick, teams=[team_message(t) for t in teams]))
+        self.published_tick = tick
+
+    def _on_timer(self) -> None:
+        if self.deadline.expired:
+            self._try_form(timed_out=True)
+
+    def _finish(self, tick: int) -> None:
+        if self.finished:
+            return
+        self.coordinator.end_episode(tick)
+        if self.history_path:
+            self.coordinator.history.save(self.history_path)
+            self.get_logger().info(f"history saved to {self.history_path}")
+        self.finished = True
+
+    def _drop(self, reason: str, what: str) -> None:
+        if self.dropped[reason] == 0:
+            self.get_logger().warning(f"dropped ({reason}): {what}; further ones are counted")
+        self.dropped[reason] += 1
+
+
+def team_message(team: Team) -> TeamAssignment:
+    return TeamAssignment(evader_id=team.evader_id, evader_type=team.evader_type,
+                          members=sorted(int(m) for m in team.members), strategy=team.strategy,
+                          rule=team.rule, support=float(team.support),
+                          confidence=float(team.confidence), formed_tick=int(team.formed_tick))
+
+
+def main(argv: list[str] | None = None) -> int:
+    rclpy.init(args=argv)
+    node = None
+    try:
+        node = CoordinatorNode()
+        while rclpy.ok() and not (node.finished and node.exit_on_finish):
+            rclpy.spin_once(node, timeout_sec=0.1)
+        return 0
+    except ParameterError as error:
+        print(f"coordinator_node: {error}", file=sys.stderr)
+        return 2
+    except ValueError as error:
+        print(f"coordinator_node: invalid parameter: {error}", file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        return 0
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

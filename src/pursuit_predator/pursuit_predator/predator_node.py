@@ -1,0 +1,294 @@
+"""The predator node: one robot's ``PredatorBrain`` on the lockstep tick protocol.
+
+Its side of the protocol (architecture.md): on state(t) and its observation(t) it
+senses and publishes sightings(t) and attributes(t); once it has teams(t) and every
+online robot's sightings(t) (or at ``input_timeout``) it decides and publishes
+action(t). It runs in its own namespace (``/pursuit/predator_<id>``); broadcasts go to
+the shared topics under the prefix. Messages naming an unknown robot or evader, or a
+tick from the past or the future, are dropped and counted, never a crash.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections import Counter
+
+import rclpy
+from nav_msgs.msg import OccupancyGrid
+from pursuit_msgs.msg import (
+    AttributeArray,
+    EvaderAttributes,
+    Observation,
+    PredatorAction,
+    Sighting,
+    SightingArray,
+    TeamAssignmentArray,
+    WorldState,
+)
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from std_msgs.msg import Header
+
+from pursuit_sim.capture_probability import CaptureWeights
+from pursuit_sim.grid import Grid
+from pursuit_sim.protocol import Deadline, TickInbox
+from pursuit_sim.ros_interface import (
+    MAP_QOS,
+    PROTOCOL_QOS,
+    ParameterError,
+    Topics,
+    declare_dataclass,
+    declare_value,
+    from_cell,
+    to_cell,
+)
+from pursuit_sim.ros_world_messages import blocked_from_occupancy
+
+from .brain import PredatorBrain
+from .memory import Sighting as CoreSighting
+from .params import PredatorParams
+
+MOTIONS = ("greedy",)
+COORDINATOR = 0
+
+
+class PredatorNode(Node):
+    """One robot: senses, broadcasts, waits for teams, acts."""
+
+    def __init__(self, **kwargs):
+        super().__init__("predator", **kwargs)
+        self.predator_id = declare_value(self, "id", -1, "this robot's id, 0..n-1")
+        if self.predator_id < 0:
+            raise ParameterError("parameter id is required: an integer >= 0")
+        self.params = PredatorParams(**declare_dataclass(self, PredatorParams)).validate()
+        self.weights = CaptureWeights(*(declare_value(self, k, v, "capture weight") for k, v in
+                                        (("l1", 0.4), ("l2", 0.2), ("l3", 0.2), ("l4", 0.2))))
+        self.motion = declare_value(self, "motion", "greedy", "greedy")
+        if self.motion not in MOTIONS:
+            raise ParameterError(f"parameter motion must be one of {', '.join(MOTIONS)}, "
+                                 f"got {self.motion!r}")
+        self.topics = Topics(declare_value(self, "prefix", "/pursuit", "topic prefix"))
+        self.input_timeout = declare_value(self, "input_timeout", 2.0, "s")
+        self.expect_coordinator = declare_value(self, "expect_coordinator", True, "")
+        self.exit_on_finish = declare_value(self, "exit_on_finish", True, "")
+        if not self.input_timeout > 0:
+            raise ParameterError(f"parameter input_timeout must be > 0, got {self.input_timeout}")
+        self.blocked = None
+        self.brain: PredatorBrain | None = None
+        self.n_predators = 0
+        self.n_evaders = 0
+        self.state: WorldState | None = None
+        self.observations: dict[int, Observation] = {}
+        self.sensed_tick: int | None = None
+        self.acted_tick: int | None = None
+        self.online: list[int] = []
+        self.sightings: TickInbox[list[CoreSighting]] = TickInbox()
+        self.teams_inbox: TickInbox[dict[int, tuple[int, ...]]] = TickInbox()
+        self.teams: dict[int, tuple[int, ...]] = {}
+        self.deadline = Deadline(self.input_timeout)
+        self.dropped: Counter = Counter()
+        self.finished = False
+        self._make_endpoints()
+        self.create_timer(0.01, self._on_timer)
+
+    def _make_endpoints(self) -> None:
+        t, i = self.topics, self.predator_id
+        self.sightings_pub = self.create_publisher(SightingArray, t.sightings, PROTOCOL_QOS)
+        self.attributes_pub = self.create_publisher(AttributeArray, t.attributes, PROTOCOL_QOS)
+        self.action_pub = self.create_publisher(PredatorAction, t.action(i), PROTOCOL_QOS)
+        self.create_subscription(OccupancyGrid, t.map, self._on_map, MAP_QOS)
+        self.create_subscription(WorldState, t.world_state, self._on_state, PROTOCOL_QOS)
+        self.create_subscription(Observation, t.observation(i), self._on_observation,
+                                 PROTOCOL_QOS)
+        self.create_subscription(SightingArray, t.sightings, self._on_sightings, PROTOCOL_QOS)
+        self.create_subscription(TeamAssignmentArray, t.teams, self._on_teams, PROTOCOL_QOS)
+
+    # -- inputs ------------------------------------------------------------------------
+    def _on_map(self, message: OccupancyGrid) -> None:
+        try:
+            self.blocked = blocked_from_occupancy(message)
+        except ValueError as error:
+            self._drop("invalid", f"map: {error}")
+
+    def _on_state(self, message: WorldState) -> None:
+        if self.state is not None and message.tick < self.state.tick:
+            self._drop("stale", f"world state for tick {message.tick}")
+            return
+        if self.brain is None and not self._make_brain(message):
+            return
+        if message.finished:
+            self.finished = True
+            return
+        self.state = message
+        self._try_sense()
+
+    def _make_brain(self, message: WorldState) -> bool:
+        if self.blocked is None:
+            self._drop("early", "world state before the map")
+            return False
+        if self.blocked.shape != (message.height, message.width):
+            self._drop("invalid", "world state size differs from the map")
+            return False
+        if self.predator_id >= len(message.predators):
+            raise ParameterError(f"parameter id must be < {len(message.predators)} (the "
+                                 f"world's predators), got {self.predator_id}")
+        grid = Grid(self.blocked, message.topology)
+        self.n_predators, self.n_evaders = len(message.predators), len(message.evaders)
+        self.brain = PredatorBrain(self.predator_id, grid, self.params, self.weights)
+        self.get_logger().info(f"predator {self.predator_id} ready on a "
+                               f"{grid.width}x{grid.height} {grid.topology} map")
+        return True
+
+    def _on_observation(self, message: Observation) -> None:
+        if message.predator_id != self.predator_id:
+            self._drop("invalid", f"observation for predator {message.predator_id}")
+            return
+        self.observations = {t: m for t, m in self.observations.items() if t >= message.tick - 1}
+        self.observations[message.tick] = message
+        self._try_sense()
+
+    def _on_sightings(self, message: SightingArray) -> None:
+        if self.brain is None:
+            return
+        sightings = self._core_sightings(message)
+        if sightings is None:
+            return
+        reason = self.sightings.offer(message.tick, message.predator_id, sightings,
+                                      lambda s: 0 <= s < self.n_predators)
+        if reason:
+            self._drop(reason, f"sightings for tick {message.tick} from {message.predator_id}")
+        self._try_act()
+
+    def _core_sightings(self, message: SightingArray) -> list[CoreSighting] | None:
+        grid = self.brain.grid
+        out = []
+        for s in message.sightings:
+            cell = from_cell(s.cell, grid.width, grid.height)
+            if (cell is None or not 0 <= s.evader_id < self.n_evaders
+                    or s.evader_type not in (1, 2, 3, 4) or s.tick != message.tick):
+                self._drop("invalid", f"sighting of evader {s.evader_id} from "
+                           f"{message.predator_id}")
+                return None
+            out.append(CoreSighting(s.evader_id, s.evader_type, cell, s.tick,
+                                    message.predator_id))
+        return out
+
+    def _on_teams(self, message: TeamAssignmentArray) -> None:
+        teams = {}
+        for team in message.teams:
+            members = tuple(int(m) for m in team.members)
+            if not 0 <= team.evader_id < max(self.n_evaders, 1) or any(
+                    not 0 <= m < self.n_predators for m in members):
+                self._drop("invalid", f"team for evader {team.evader_id}")
+                return
+            teams[int(team.evader_id)] = members
+        reason = self.teams_inbox.offer(message.tick, COORDINATOR, teams, lambda s: True)
+        if reason:
+            self._drop(reason, f"teams for tick {message.tick}")
+        self._try_act()
+
+    # -- the tick ----------------------------------------------------------------------
+    def _try_sense(self) -> None:
+        state = self.state
+        if state is None or self.brain is None or self.sensed_tick == state.tick:
+            return
+        observation = self.observations.get(state.tick)
+        if observation is None:
+            return
+        tick, grid = state.tick, self.brain.grid
+        for evader_id in state.captured_evaders:
+            self.brain.record_capture(int(evader_id), tick - 1)
+        cells = [from_cell(p.cell, grid.width, grid.height) for p in state.predators]
+        seen = [(e.id, e.type, from_cell(e.cell, grid.width, grid.height))
+                for e in observation.evaders]
+        if None in cells or any(c is None for _, _, c in seen):
+            self._drop("invalid", f"cells outside the grid in tick {tick}")
+            return
+        own = self.brain.observe(tick, cells, seen)
+        attributes = self.brain.attributes(tick)
+        self.sensed_tick = tick
+        self.online = [p.id for p in state.predators if p.online]
+        self.sightings.open(tick, self.online)
+        self.teams_inbox.open(tick, {COORDINATOR} if self.expect_coordinator else set())
+        header = self._header()
+        self.sightings_pub.publish(SightingArray(
+            header=header, tick=tick, predator_id=self.predator_id,
+            sightings=[Sighting(evader_id=s.evader_id, evader_type=s.evader_type,
+                                cell=to_cell(s.cell, grid.width), tick=s.tick) for s in own]))
+        self.attributes_pub.publish(AttributeArray(
+            header=header, tick=tick, predator_id=self.predator_id,
+            attributes=[self._attribute_message(a) for a in attributes]))
+        self.deadline.start()
+        self._try_act()
+
+    def _header(self) -> Header:
+        return Header(stamp=self.get_clock().now().to_msg(), frame_id="map")
+
+    def _attribute_message(self, a) -> EvaderAttributes:
+        """Attributes are for remembered evaders, so the memory knows the type."""
+        kind = self.brain.memory.get(a.evader_id).evader_type
+        return EvaderAttributes(evader_id=a.evader_id, evader_type=kind, force=float(a.force),
+                                cab=float(a.cab), eligibility=float(a.eli),
+                                path_length=int(a.path_length), cost=float(a.cost),
+                                busy=bool(a.busy))
+
+    def _try_act(self, timed_out: bool = False) -> None:
+        tick = self.sensed_tick
+        if tick is None or self.acted_tick == tick:
+            return
+        if not timed_out and not (self.sightings.complete and self.teams_inbox.complete):
+            return
+        self.deadline.stop()
+        if timed_out:
+            self.get_logger().warning(
+                f"tick {tick}: no input from {sorted(self.sightings.missing)} "
+                f"{'and the coordinator ' if not self.teams_inbox.complete else ''}"
+                f"within {self.input_timeout:g} s; acting on what arrived")
+        for _, sightings in self.sightings.in_order():
+            self.brain.merge_sightings(sightings)
+        if self.teams_inbox.complete:
+            self.teams = dict(self.teams_inbox.items[COORDINATOR])
+        action, target = self.brain.decide(tick, self.teams)
+        team_of = next((e for e, m in sorted(self.teams.items()) if self.predator_id in m), -1)
+        message = PredatorAction(header=self._header(), tick=tick,
+                                 predator_id=self.predator_id, action=int(action),
+                                 has_target=target is not None, team_evader_id=team_of)
+        if target is not None:
+            message.target = to_cell(target, self.brain.grid.width)
+        self.action_pub.publish(message)
+        self.acted_tick = tick
+
+    def _on_timer(self) -> None:
+        if self.deadline.expired:
+            self._try_act(timed_out=True)
+
+    def _drop(self, reason: str, what: str) -> None:
+        if self.dropped[reason] == 0:
+            self.get_logger().warning(f"dropped ({reason}): {what}; further ones are counted")
+        self.dropped[reason] += 1
+
+
+def main(argv: list[str] | None = None) -> int:
+    rclpy.init(args=argv)
+    node = None
+    try:
+        node = PredatorNode()
+        while rclpy.ok() and not (node.finished and node.exit_on_finish):
+            rclpy.spin_once(node, timeout_sec=0.1)
+        return 0
+    except ParameterError as error:
+        print(f"predator_node: {error}", file=sys.stderr)
+        return 2
+    except ValueError as error:
+        print(f"predator_node: invalid parameter: {error}", file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        return 0
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

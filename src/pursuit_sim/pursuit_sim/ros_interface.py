@@ -1,0 +1,144 @@
+"""What every node of the graph agrees on: topic names, QoS, cells, parameters.
+
+The world owns the tick clock and the map, so the protocol's shared pieces live in its
+package; the predator and coordinator nodes import them from here. Nothing here holds
+state: these are the conversions between messages and the cores' plain values.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import MISSING, fields
+from typing import Any
+
+from pursuit_msgs.msg import Cell
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+DEFAULT_PREFIX = "/pursuit"
+
+# The map is latched: late joiners (RViz, a restarted robot, the recorder) get it.
+MAP_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
+                     reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# Every message of the tick protocol: nothing may be lost, a burst (a slow reader, the
+# recorder) must not overwrite unread samples, and a reader whose discovery of a writer
+# completes a moment after the writer's first sample still gets it (transient_local):
+# DDS discovery is not symmetric in time, and a lost sample would cost a timeout.
+PROTOCOL_QOS = QoSProfile(depth=50, history=HistoryPolicy.KEEP_LAST,
+                          reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+MARKERS_QOS = QoSProfile(depth=5, history=HistoryPolicy.KEEP_LAST,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
+
+
+class Topics:
+    """Absolute topic names under a prefix (default /pursuit)."""
+
+    def __init__(self, prefix: str = DEFAULT_PREFIX):
+        prefix = "/" + prefix.strip("/") if prefix.strip("/") else ""
+        self.prefix = prefix
+        self.map = f"{prefix}/map"
+        self.world_state = f"{prefix}/world_state"
+        self.captures = f"{prefix}/captures"
+        self.markers = f"{prefix}/markers"
+        self.teams = f"{prefix}/teams"
+        self.sightings = f"{prefix}/sightings"
+        self.attributes = f"{prefix}/attributes"
+
+    def robot_namespace(self, predator_id: int) -> str:
+        return f"{self.prefix}/predator_{predator_id}"
+
+    def observation(self, predator_id: int) -> str:
+        return f"{self.robot_namespace(predator_id)}/observation"
+
+    def action(self, predator_id: int) -> str:
+        return f"{self.robot_namespace(predator_id)}/action"
+
+
+# -- cells ------------------------------------------------------------------------------
+def to_cell(index: int, width: int) -> Cell:
+    y, x = divmod(int(index), int(width))
+    return Cell(x=x, y=y)
+
+
+def from_cell(cell: Cell, width: int, height: int) -> int | None:
+    """The cell index, or None when the cell lies outside the grid."""
+    if not (0 <= cell.x < width and 0 <= cell.y < height):
+        return None
+    return int(cell.y) * int(width) + int(cell.x)
+
+
+def finite(*values: float) -> bool:
+    return all(math.isfinite(v) for v in values)
+
+
+# -- parameters ---------------------------------------------------------------------------
+class ParameterError(ValueError):
+    """A node parameter is missing, of the wrong type or out of range (one line)."""
+
+
+def declare_dataclass(node, kind: type, skip: tuple[str, ...] = (),
+                      overrides: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Declare one ROS parameter per field of the frozen dataclass ``kind``.
+
+    Defaults come from the dataclass (the cores own them). Parameters are dynamically
+    typed so ``radius: 3`` in a YAML file is not refused for being an int; the value is
+    coerced to the field's type here, and a value that does not fit raises a
+    ParameterError naming it. Returns the values, ready for ``kind(**values)``.
+    """
+    overrides = overrides or {}
+    values = {}
+    for f in fields(kind):
+        if f.name in skip:
+            continue
+        default = overrides.get(f.name, _default_of(f))
+        descriptor = ParameterDescriptor(dynamic_typing=True,
+                                         description=f"{kind.__name__}.{f.name}")
+        declared = default if not isinstance(default, tuple) else list(default)
+        if isinstance(declared, list) and not declared:
+            declared = None  # an empty list has no ROS type; None leaves it unset
+        value = node.declare_parameter(f.name, declared, descriptor).value
+        values[f.name] = coerce(f.name, default, value)
+    return values
+
+
+def declare_value(node, name: str, default: Any, description: str = "") -> Any:
+    """Declare one extra parameter (dynamically typed) and coerce it to the default's type."""
+    descriptor = ParameterDescriptor(dynamic_typing=True, description=description)
+    return coerce(name, default, node.declare_parameter(name, default, descriptor).value)
+
+
+def _default_of(f) -> Any:
+    if f.default is not MISSING:
+        return f.default
+    if f.default_factory is not MISSING:  # type: ignore[misc]
+        return f.default_factory()  # type: ignore[misc]
+    raise ParameterError(f"{f.name}: no default")
+
+
+def coerce(name: str, default: Any, value: Any) -> Any:
+    """``value`` as the type of ``default``; ParameterError if it cannot be."""
+    if value is None:
+        return default
+    if isinstance(default, bool):
+        if isinstance(value, bool):
+            return value
+    elif isinstance(default, int):
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+    elif isinstance(default, float):
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return float(value)
+    elif isinstance(default, str):
+        if isinstance(value, str):
+            return value
+    elif isinstance(default, tuple):
+        if isinstance(value, (list, tuple)) and all(
+                isinstance(v, int) and not isinstance(v, bool) for v in value):
+            return tuple(int(v) for v in value)
+    else:
+        return value
+    kind = type(default).__name__ if not isinstance(default, tuple) else "list of integers"
+    raise ParameterError(f"parameter {name} must be a {kind}, got {value!r}")

@@ -1,0 +1,310 @@
+"""The world node: runs the ROS-free ``World`` in lockstep with the robots.
+
+Its side of the tick protocol (architecture.md): publish state(t) and each robot's
+observation(t); wait for every online robot's action(t) and the coordinator's teams(t),
+each wait bounded by ``action_timeout``; a missing action means stay, and a robot that
+misses ``offline_after`` ticks in a row is marked offline. Then step the world, publish
+the captures, and open tick t+1. At the end it publishes a final state with
+``finished``, writes ``summary.json`` (``summary_path``) and exits.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from collections import Counter
+from dataclasses import asdict
+
+import rclpy
+from nav_msgs.msg import OccupancyGrid
+from pursuit_msgs.msg import CaptureEvent, Observation, PredatorAction, TeamAssignmentArray
+from pursuit_msgs.msg import WorldState as WorldStateMsg
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from visualization_msgs.msg import MarkerArray
+
+from . import ros_world_messages as wm
+from .config import WorldConfig
+from .grid import ACTIONS
+from .metrics import EpisodeMetrics
+from .protocol import Deadline, MissedTicks, TickInbox
+from .ros_interface import (
+    MAP_QOS,
+    MARKERS_QOS,
+    PROTOCOL_QOS,
+    ParameterError,
+    Topics,
+    declare_dataclass,
+    declare_value,
+    from_cell,
+)
+from .ros_markers import tick_markers
+from .summary import episode_summary, write_summary
+from .world import World
+
+COORDINATOR = 0  # the one sender of the teams inbox
+
+
+class WorldNode(Node):
+    """The world of one episode, stepped by the robots' actions."""
+
+    def __init__(self, **kwargs):
+        super().__init__("world", **kwargs)
+        self.config = WorldConfig(**declare_dataclass(self, WorldConfig)).validate()
+        self.topics = Topics(declare_value(self, "prefix", "/pursuit", "topic prefix"))
+        self.action_timeout = self._positive("action_timeout", 2.0)
+        self.startup_timeout = self._positive("startup_timeout", 60.0)
+        self.start_grace = declare_value(self, "start_grace", 0.5, "s after discovery")
+        self.offline_after = declare_value(self, "offline_after", 3, "missed ticks")
+        self.expect_coordinator = declare_value(self, "expect_coordinator", True, "")
+        self.summary_path = declare_value(self, "summary_path", "", "summary.json path")
+        self.run_config = self._run_config(declare_value(self, "run_config", "", "JSON"))
+        self.tick_period = declare_value(self, "tick_period", 0.0, "min s per tick")
+        self.frame_id = declare_value(self, "frame_id", "map", "")
+        if self.offline_after < 1:
+            raise ParameterError(f"parameter offline_after must be >= 1, got {self.offline_after}")
+        self.world = World(self.config)
+        self.metrics = EpisodeMetrics.for_config(self.config)
+        self.grid = self.world.grid
+        self.missed = MissedTicks(self.offline_after)
+        self.missed_actions = 0
+        self.dropped: Counter = Counter()
+        self.actions: TickInbox[int] = TickInbox()
+        self.teams_inbox: TickInbox[dict[int, tuple[int, ...]]] = TickInbox(frozenset({0}))
+        self.teams: dict[int, tuple[int, ...]] = {}
+        self.captured: list[int] = []
+        self.deadline = Deadline(self.action_timeout)
+        self.phase = "discovery"
+        self.finished = False
+        self._ready_since: float | None = None
+        self._started = self._now()
+        self._last_tick_time = 0.0
+        self._make_endpoints()
+        self.create_timer(0.01, self._on_timer)
+        self.get_logger().info(
+            f"world {self.config.width}x{self.config.height} {self.config.topology}, "
+            f"{self.config.n_predators} predators, {self.config.n_evaders} evaders, "
+            f"seed {self.config.seed}; waiting for the robots")
+
+    # -- set-up ------------------------------------------------------------------------
+    def _positive(self, name: str, default: float) -> float:
+        value = declare_value(self, name, default, "seconds")
+        if not value > 0:
+            raise ParameterError(f"parameter {name} must be > 0, got {value}")
+        return value
+
+    def _run_config(self, text: str) -> dict:
+        own = {**asdict(self.config), "evader_types": list(self.config.resolved_evader_types())}
+        if not text:
+            return {"world": own}
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as error:
+            raise ParameterError(f"parameter run_config is not JSON: {error}") from None
+        world = dict(data.get("world", {}))
+        world["evader_types"] = tuple(world.get("evader_types", ()))
+        if WorldConfig(**world).validate() != WorldConfig(
+                **{**own, "evader_types": tuple(own["evader_types"])}):
+            raise ParameterError("parameter run_config: its world section differs from "
+                                 "this node's world parameters")
+        return data
+
+    def _make_endpoints(self) -> None:
+        t, n = self.topics, self.config.n_predators
+        self.map_pub = self.create_publisher(OccupancyGrid, t.map, MAP_QOS)
+        self.state_pub = self.create_publisher(WorldStateMsg, t.world_state, PROTOCOL_QOS)
+        self.capture_pub = self.create_publisher(CaptureEvent, t.captures, PROTOCOL_QOS)
+        self.marker_pub = self.create_publisher(MarkerArray, t.markers, MARKERS_QOS)
+        self.obs_pubs = [self.create_publisher(Observation, t.observation(i), PROTOCOL_QOS)
+                         for i in range(n)]
+        for i in range(n):
+            self.create_subscription(PredatorAction, t.action(i),
+                                     lambda m, i=i: self._on_action(i, m), PROTOCOL_QOS)
+        self.create_subscription(TeamAssignmentArray, t.teams, self._on_teams, PROTOCOL_QOS)
+        self.map_pub.publish(wm.occupancy_grid(self.grid, self._stamp(), self.frame_id))
+
+    # -- discovery ---------------------------------------------------------------------
+    def _graph_ready(self) -> bool:
+        t = self.topics
+        for i in range(self.config.n_predators):
+            if self.count_publishers(t.action(i)) < 1:
+                return False
+            if self.obs_pubs[i].get_subscription_count() < 1:
+                return False
+        return not self.expect_coordinator or self.count_publishers(t.teams) >= 1
+
+    def _wait_for_graph(self) -> None:
+        now = self._now()
+        if not self._graph_ready():
+            self._ready_since = None
+            if now - self._started > self.startup_timeout:
+                self.get_logger().error(
+                    f"robots not all discovered within startup_timeout="
+                    f"{self.startup_timeout:g} s; starting without them")
+                self._begin_tick()
+            return
+        if self._ready_since is None:
+            self._ready_since = now
+        elif now - self._ready_since >= self.start_grace:
+            self.get_logger().info("every robot discovered; tick 0")
+            self._begin_tick()
+
+    # -- the tick ----------------------------------------------------------------------
+    def _begin_tick(self) -> None:
+        world = self.world
+        tick = world.tick
+        online = [i for i, up in enumerate(world.online) if up]
+        self.actions.open(tick, online)
+        self.teams_inbox.open(tick, {COORDINATOR} if self.expect_coordinator else set())
+        stamp = self._stamp()
+        self.state_pub.publish(self._state_message(stamp))
+        width = self.grid.width
+        for i in range(self.config.n_predators):
+            seen = world.observe(i)
+            self.obs_pubs[i].publish(wm.observation(tick, i, seen, width, stamp, self.frame_id))
+        self.marker_pub.publish(tick_markers(
+            self.grid, stamp, world.predator_cells, world.online, world.evader_cells,
+            world.evader_types, self.teams, self.frame_id))
+        self.phase = "acting"
+        self.deadline.start()
+        self._last_tick_time = self._now()
+
+    def _state_message(self, stamp, finished: bool = False) -> WorldStateMsg:
+        w = self.world
+        missed = [self.missed.count(i) for i in range(self.config.n_predators)]
+        return wm.world_state(w.tick, self.grid, w.predator_cells, w.online, missed,
+                              w.evader_cells, w.evader_types, len(self.metrics.captures),
+                              self.captured, stamp, self.frame_id, finished,
+                              finished and self.metrics.censored)
+
+    def _on_action(self, topic_id: int, message: PredatorAction) -> None:
+        if message.predator_id != topic_id or message.action not in ACTIONS:
+            self._drop("invalid", f"action on {self.topics.action(topic_id)} names predator "
+                       f"{message.predator_id} / action {message.action}")
+            return
+        if message.has_target and from_cell(message.target, self.grid.width,
+                                            self.grid.height) is None:
+            self._drop("invalid", "action target outside the grid")
+            return
+        reason = self.actions.offer(message.tick, topic_id, int(message.action),
+                                    lambda s: 0 <= s < self.config.n_predators)
+        if reason:
+            self._drop(reason, f"action for tick {message.tick} from predator {topic_id}")
+        self._maybe_step()
+
+    def _on_teams(self, message: TeamAssignmentArray) -> None:
+        n = self.config.n_predators
+        teams = {}
+        for team in message.teams:
+            members = tuple(int(m) for m in team.members)
+            if not 0 <= team.evader_id < self.config.n_evaders or any(
+                    not 0 <= m < n for m in members) or len(set(members)) != len(members):
+                self._drop("invalid", f"team for evader {team.evader_id} with members {members}")
+                return
+            teams[int(team.evader_id)] = members
+        reason = self.teams_inbox.offer(message.tick, COORDINATOR, teams, lambda s: True)
+        if reason:
+            self._drop(reason, f"teams for tick {message.tick}")
+        self._maybe_step()
+
+    def _maybe_step(self) -> None:
+        if self.phase == "acting" and self.actions.complete and self.teams_inbox.complete:
+            self._finish_tick()
+
+    def _on_timer(self) -> None:
+        if self.phase == "discovery":
+            self._wait_for_graph()
+        elif self.phase == "acting" and self.deadline.expired:
+            self._finish_tick()
+        elif self.phase == "waiting" and self._now() - self._last_tick_time >= self.tick_period:
+            self._begin_tick()
+
+    def _finish_tick(self) -> None:
+        self.deadline.stop()
+        for i in sorted(self.actions.missing):
+            self.missed_actions += 1
+            if self.missed.missed_one(i):
+                self.world.set_online(i, False)
+                self.get_logger().warning(
+                    f"predator {i} missed {self.offline_after} ticks in a row: offline")
+        for i in self.actions.items:
+            self.missed.answered(i)
+        if self.teams_inbox.complete:
+            self.teams = dict(self.teams_inbox.items[COORDINATOR])
+        elif self.expect_coordinator:
+            self.get_logger().warning(f"no teams for tick {self.world.tick}; keeping the last")
+        result = self.world.step(dict(self.actions.items), self.teams)
+        self.metrics.record(result)
+        stamp = self._stamp()
+        self.captured = [e.evader_id for e in result.captures]
+        for event in result.captures:
+            self.capture_pub.publish(wm.capture_event(event, self.grid.width, stamp,
+                                                      self.frame_id))
+        if self.metrics.done:
+            self._finish_episode()
+        elif self.tick_period > 0:
+            self.phase = "waiting"
+        else:
+            self._begin_tick()
+
+    def _finish_episode(self) -> None:
+        self.phase = "finished"
+        self.state_pub.publish(self._state_message(self._stamp(), finished=True))
+        summary = self.summary()
+        if self.summary_path:
+            write_summary(summary, self.summary_path)
+        self.get_logger().info(
+            f"episode over after {summary['ticks']} ticks: {summary['n_captures']} captures, "
+            f"capture_time {summary['capture_time']}, censored {summary['censored']}")
+        self.finished = True
+
+    def summary(self) -> dict:
+        offline = [i for i, up in enumerate(self.world.online) if not up]
+        dropped = Counter(self.dropped)
+        return episode_summary(self.metrics, self.run_config, runner="ros",
+                               width=self.grid.width, dropped_messages=dropped,
+                               missed_actions=self.missed_actions, offline_predators=offline)
+
+    # -- helpers -----------------------------------------------------------------------
+    def _drop(self, reason: str, what: str) -> None:
+        first = self.dropped[reason] == 0
+        self.dropped[reason] += 1
+        if first:
+            self.get_logger().warning(f"dropped ({reason}): {what}; further ones are counted")
+
+    def _stamp(self):
+        return self.get_clock().now().to_msg()
+
+    @staticmethod
+    def _now() -> float:
+        return time.monotonic()
+
+
+def main(argv: list[str] | None = None) -> int:
+    rclpy.init(args=argv)
+    node = None
+    try:
+        node = WorldNode()
+        while rclpy.ok() and not node.finished:
+            rclpy.spin_once(node, timeout_sec=0.1)
+        linger_until = node._now() + 1.0  # let the recorder and robots take the last state
+        while rclpy.ok() and node._now() < linger_until:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        return 0
+    except ParameterError as error:
+        print(f"world_node: {error}", file=sys.stderr)
+        return 2
+    except ValueError as error:  # a core's validation: one line naming the parameter
+        print(f"world_node: invalid parameter: {error}", file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        return 0
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
