@@ -22,6 +22,8 @@ setup(
     entry_points={
         "console_scripts": [
             "headless = pursuit_bringup.headless:main",
+            "recorder_node = pursuit_bringup.recorder_node:main",
+            "run_pursuit = pursuit_bringup.launch_pursuit:main",
         ],
     },
 )

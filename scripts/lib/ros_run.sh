@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# ros_run.sh PKG EXE [ARGS...]: run one node the ROS way.
+# With a ros2 command (a real ROS 2 Jazzy install, workspace sourced): `ros2 run`.
+# Without one (ROS from PyPI wheels, as here): the same executable that colcon installed
+# in install/PKG/lib/PKG/, with the same arguments. `exec` either way, so the node is
+# this process (signals reach it, its PID is the one the launcher watches).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+pkg=$1 exe=$2
+shift 2
+if [ -z "${PURSUIT_ENV_SOURCED:-}" ] && [ -f "$root/env.sh" ]; then
+  # shellcheck disable=SC1091
+  . "$root/env.sh"
+fi
+if command -v ros2 >/dev/null 2>&1; then
+  exec ros2 run "$pkg" "$exe" "$@"
+fi
+bin="$root/install/$pkg/lib/$pkg/$exe"
+if [ ! -x "$bin" ]; then
+  echo "$(basename "$0"): $bin is not built; run scripts/setup.sh first" >&2
+  exit 1
+fi
+exec "$bin" "$@"

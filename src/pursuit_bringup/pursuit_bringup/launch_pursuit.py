@@ -1,0 +1,184 @@
+"""``scripts/run_pursuit.sh``: the whole graph as separate processes, one pursuit.
+
+Starts the recorder, the coordinator, N robots in their namespaces and the world (each
+through its script in ``scripts/``), prints one live progress line (tick, captures,
+teams) from a small monitor node, and when the world ends the episode stops every
+process it started (also on Ctrl-C, SIGTERM or an error). The run folder
+``runs/<timestamp>/`` gets ``bag/``, ``summary.json``, ``episode.png``, ``params.yaml``
+and ``logs/``; ``runs/latest`` points at it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import sys
+import time
+from datetime import datetime
+from pathlib import Path
+
+from .launch_processes import ProcessGroup
+from .options import parse_run_args
+from .params_file import node_parameters, write_params_file
+from .ros_progress import ProgressLine
+from .run_config import RunConfig
+
+PREFIX = "/pursuit"
+
+
+def _extra_options(parser) -> None:
+    parser.add_argument("--out", default=None,
+                        help="run folder (default runs/<timestamp> under the repo)")
+    parser.add_argument("--timeout", type=float, default=None,
+                        help="wall-clock limit in s (default: 60 + 0.2 s per tick)")
+    parser.add_argument("--no-record", action="store_true", help="skip the rosbag2 bag")
+
+
+def _run_folder(root: Path, out: str | None) -> Path:
+    if out:
+        folder = Path(out).resolve()
+        if folder.exists() and any(folder.iterdir()):
+            raise SystemExit(f"run_pursuit: --out: {folder} exists and is not empty")
+    else:
+        stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
+        folder = root / "runs" / stamp
+        suffix = 1
+        while folder.exists():
+            folder = root / "runs" / f"{stamp}-{suffix}"
+            suffix += 1
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+def _link_latest(folder: Path) -> None:
+    latest = folder.parent / "latest"
+    try:
+        if latest.is_symlink() or latest.exists():
+            latest.unlink()
+        latest.symlink_to(folder.name)
+    except OSError:
+        pass
+
+
+def _commands(root: Path, config: RunConfig, folder: Path, params: Path,
+              record: bool) -> list[tuple[str, list[str]]]:
+    scripts = root / "scripts"
+    common = ["--ros-args", "--params-file", str(params)]
+    out = []
+    if record:
+        out.append(("recorder", [str(scripts / "recorder.sh"), *common, "-r", f"__ns:={PREFIX}",
+                                 "-p", f"output:={folder / 'bag'}"]))
+    out.append(("coordinator", [str(scripts / "coordinator.sh"), *common,
+                                "-r", f"__ns:={PREFIX}"]))
+    for i in range(config.world.n_predators):
+        out.append((f"predator_{i}", [str(scripts / "predator.sh"), *common,
+                                      "-r", f"__ns:={PREFIX}/predator_{i}", "-p", f"id:={i}"]))
+    out.append(("world", [str(scripts / "world.sh"), *common, "-r", f"__ns:={PREFIX}"]))
+    return out
+
+
+def _environment() -> dict[str, str]:
+    env = dict(os.environ)
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    env["PYTHONUNBUFFERED"] = "1"
+    return env
+
+
+class Interrupted(Exception):
+    pass
+
+
+def _raise_interrupt(signum, frame):
+    raise Interrupted(signal.Signals(signum).name)
+
+
+def run(argv: list[str] | None = None) -> int:
+    args, config = parse_run_args("run_pursuit", argv, _extra_options)
+    root = Path(os.environ.get("PURSUIT_ROOT", Path.cwd())).resolve()
+    folder = _run_folder(root, args.out)
+    summary_path = folder / "summary.json"
+    params = write_params_file(folder / "params.yaml",
+                               node_parameters(config, PREFIX, summary_path=str(summary_path)))
+    (folder / "config.json").write_text(json.dumps(config.to_dict(), indent=2) + "\n")
+    timeout = args.timeout or 60.0 + 0.2 * config.world.max_ticks
+    group = ProcessGroup(folder / "logs", _environment())
+    previous = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
+    progress = ProgressLine(config, sys.stdout)
+    print(f"run_pursuit: {config.world.n_predators} robots, {config.world.n_evaders} evaders, "
+          f"{config.world.width}x{config.world.height} {config.world.topology}, strategy "
+          f"{config.coordinator.strategy}, seed {config.seed} -> {folder}", flush=True)
+    status = 1
+    try:
+        for name, command in _commands(root, config, folder, params, not args.no_record):
+            group.start(name, command)
+        world = group.members[-1]
+        status = _watch(group, world, progress, timeout)
+    except Interrupted as why:
+        print(f"\nrun_pursuit: interrupted ({why}); stopping every process", file=sys.stderr)
+        status = 130
+    finally:
+        progress.close()
+        group.stop_all()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    return _finish(folder, status, summary_path, group, record=not args.no_record)
+
+
+def _watch(group: ProcessGroup, world, progress, timeout: float) -> int:
+    deadline = time.monotonic() + timeout
+    while world.running:
+        progress.poll()
+        broken = [m for m in group.failed() if m is not world]
+        if broken:
+            first = broken[0]
+            print(f"\nrun_pursuit: {first.name} exited with status {first.process.returncode}:"
+                  f"\n{group.last_lines(first)}", file=sys.stderr)
+            return 1
+        if time.monotonic() > deadline:
+            print(f"\nrun_pursuit: no end after {timeout:g} s; stopping (see logs/)",
+                  file=sys.stderr)
+            return 1
+        time.sleep(0.05)
+    progress.poll()
+    if world.process.returncode != 0:
+        print(f"\nrun_pursuit: the world exited with status {world.process.returncode}:\n"
+              f"{group.last_lines(world)}", file=sys.stderr)
+        return 1
+    _wait_for_recorder(group)
+    return 0
+
+
+def _wait_for_recorder(group: ProcessGroup, grace: float = 10.0) -> None:
+    """The recorder closes its bag by itself after the final state; give it time."""
+    recorder = next((m for m in group.members if m.name == "recorder"), None)
+    deadline = time.monotonic() + grace
+    while recorder is not None and recorder.running and time.monotonic() < deadline:
+        time.sleep(0.05)
+
+
+def _finish(folder: Path, status: int, summary_path: Path, group: ProcessGroup,
+            record: bool) -> int:
+    if status == 0 and not summary_path.exists():
+        print("run_pursuit: the world ended without writing summary.json", file=sys.stderr)
+        status = 1
+    if status == 0:
+        from .figures import episode_figure_from_run
+
+        problem = episode_figure_from_run(folder, record)
+        if problem:
+            print(f"run_pursuit: {problem}", file=sys.stderr)
+        summary = json.loads(summary_path.read_text())
+        print(f"run_pursuit: {summary['ticks']} ticks, {summary['n_captures']} captures, "
+              f"capture_time {summary['capture_time']}, total reward "
+              f"{summary['total_reward']:g}; {summary_path}")
+    _link_latest(folder)
+    return status
+
+
+def main() -> None:
+    sys.exit(run())
+
+
+if __name__ == "__main__":
+    main()

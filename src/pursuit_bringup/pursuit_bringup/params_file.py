@@ -1,0 +1,64 @@
+"""A run's ROS parameters file: one YAML that every node of the graph loads.
+
+``run_pursuit.sh`` writes it into the run folder and starts every node with
+``--ros-args --params-file params.yaml`` (robots add ``-p id:=N`` and their namespace),
+so a run is reproducible from its folder alone, and the same file works with
+``ros2 run`` on a real ROS 2 install. Keys are node names under the prefix; the robots
+share one wildcard entry (``/**/predator``).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .run_config import RunConfig
+
+
+def _clean(values: dict[str, Any]) -> dict[str, Any]:
+    """ROS parameter values: tuples as lists; empty lists left out (no ROS type)."""
+    out = {}
+    for key, value in values.items():
+        if isinstance(value, tuple):
+            value = list(value)
+        if isinstance(value, list) and not value:
+            continue
+        out[key] = value
+    return out
+
+
+def node_parameters(config: RunConfig, prefix: str = "/pursuit",
+                    timeouts: dict[str, float] | None = None,
+                    summary_path: str = "", history_path: str = "") -> dict[str, dict]:
+    """Parameters per node name (without the ros__parameters level)."""
+    timeouts = timeouts or {}
+    w = config.world
+    world = {**asdict(w), "prefix": prefix, "run_config": json.dumps(config.to_dict()),
+             "summary_path": summary_path}
+    if "action" in timeouts:
+        world["action_timeout"] = float(timeouts["action"])
+    coordinator = {**asdict(config.coordinator), "seed": w.seed, "prefix": prefix,
+                   "history_path": history_path}
+    predator = {**asdict(config.predator), "motion": config.motion, "prefix": prefix,
+                "l1": w.l1, "l2": w.l2, "l3": w.l3, "l4": w.l4}
+    if "input" in timeouts:
+        coordinator["input_timeout"] = predator["input_timeout"] = float(timeouts["input"])
+    base = prefix.rstrip("/")
+    return {
+        f"{base}/world": _clean(world),
+        f"{base}/coordinator": _clean(coordinator),
+        "/**/predator": _clean(predator),
+        f"{base}/recorder": {"prefix": prefix},
+    }
+
+
+def write_params_file(path: str | Path, parameters: dict[str, dict]) -> Path:
+    path = Path(path)
+    document = {name: {"ros__parameters": values} for name, values in parameters.items()}
+    path.write_text("# ROS 2 parameters of one pursuit run (written by run_pursuit.sh)\n"
+                    + yaml.safe_dump(document, sort_keys=False), encoding="utf-8")
+    return path

@@ -1,0 +1,76 @@
+"""The live progress line of a ROS run: a small monitor node inside the launcher.
+
+It listens to the world state, the teams and the captures, and redraws one line
+(``tick 123/1500 | captures 2/4 | teams E0:[1,4] E3:[0,2,5,7]``); on a terminal the
+line is rewritten in place, otherwise a line is printed every ``every`` ticks.
+"""
+
+from __future__ import annotations
+
+from typing import TextIO
+
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+
+from pursuit_msgs.msg import TeamAssignmentArray, WorldState
+from pursuit_sim.ros_interface import PROTOCOL_QOS, Topics
+
+from .run_config import RunConfig
+
+
+class ProgressLine:
+    """Owns its own rclpy context, so it never touches the caller's."""
+
+    def __init__(self, config: RunConfig, out: TextIO, prefix: str = "/pursuit",
+                 every: int = 50):
+        self.config, self.out, self.every = config, out, every
+        self.tty = out.isatty()
+        self.tick = 0
+        self.captures = 0
+        self.teams: dict[int, list[int]] = {}
+        self._printed_tick = -1
+        self.context = Context()
+        rclpy.init(context=self.context)
+        self.node = Node("run_monitor", context=self.context, namespace=prefix)
+        topics = Topics(prefix)
+        self.node.create_subscription(WorldState, topics.world_state, self._on_state,
+                                      PROTOCOL_QOS)
+        self.node.create_subscription(TeamAssignmentArray, topics.teams, self._on_teams,
+                                      PROTOCOL_QOS)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def _on_state(self, message: WorldState) -> None:
+        self.tick = max(self.tick, message.tick)
+        self.captures = max(self.captures, message.captures)
+
+    def _on_teams(self, message: TeamAssignmentArray) -> None:
+        if message.tick >= self.tick:
+            self.teams = {t.evader_id: list(t.members) for t in message.teams}
+
+    def text(self) -> str:
+        w = self.config.world
+        teams = " ".join(f"E{e}:[{','.join(map(str, m))}]" for e, m in sorted(self.teams.items()))
+        return (f"tick {self.tick}/{w.max_ticks} | captures {self.captures}/{w.n_evaders} | "
+                f"teams {teams or '-'}")
+
+    def poll(self) -> None:
+        for _ in range(20):
+            self.executor.spin_once(timeout_sec=0)
+        if self.tty:
+            self.out.write("\r\033[K" + self.text())
+            self.out.flush()
+        elif self.tick // self.every > self._printed_tick // self.every:
+            self._printed_tick = self.tick
+            print(self.text(), file=self.out, flush=True)
+
+    def close(self) -> None:
+        if self.tty:
+            self.out.write("\n")
+        try:
+            self.executor.shutdown()
+            self.node.destroy_node()
+        finally:
+            self.context.try_shutdown()
