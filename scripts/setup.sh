@@ -112,10 +112,11 @@ build_workspace() {
     export AMENT_PREFIX_PATH="$venv" CMAKE_PREFIX_PATH="$venv" PATH="$venv/bin:$PATH"
     # The venv is a prefix without colcon's local_setup files; colcon warns about it
     # on every build, harmlessly: filter that one line.
+    set +e
     colcon --log-base "$root/log" build --base-paths src --symlink-install \
       --event-handlers console_direct- summary+ \
       --cmake-args -DPython3_EXECUTABLE="$venv/bin/python" -DBUILD_TESTING=OFF 2>&1 \
-      | grep -v "doesn't contain any 'local_setup" || true
+      | grep -v "doesn't contain any 'local_setup"
     exit "${PIPESTATUS[0]}"
   ) || die "colcon build failed; see log/latest_build/ for each package's output"
   stamp_set build "$key"
@@ -136,7 +137,7 @@ if [ -z "\${PURSUIT_ENV_SOURCED:-}" ]; then
   export CMAKE_PREFIX_PATH="$venv\${CMAKE_PREFIX_PATH:+:\$CMAKE_PREFIX_PATH}"
   export RMW_IMPLEMENTATION="\${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
   # lark (under rosidl) imports sre_parse: a DeprecationWarning in every node's log.
-  export PYTHONWARNINGS="\${PYTHONWARNINGS:-ignore:module 'sre_:DeprecationWarning}"
+  [ -n "\${PYTHONWARNINGS:-}" ] || export PYTHONWARNINGS="ignore:module 'sre_:DeprecationWarning"
   # One machine by default; set SUBNET (and a shared ROS_DOMAIN_ID) to run across hosts.
   export ROS_AUTOMATIC_DISCOVERY_RANGE="\${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
   # colcon's setup files read unset variables: source them without nounset.

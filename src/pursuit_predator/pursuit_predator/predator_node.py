@@ -246,7 +246,7 @@ class PredatorNode(Node):
                 f"within {self.input_timeout:g} s; acting on what arrived")
         for _, sightings in self.sightings.in_order():
             self.brain.merge_sightings(sightings)
-        if self.teams_inbox.complete:
+        if COORDINATOR in self.teams_inbox.items:
             self.teams = dict(self.teams_inbox.items[COORDINATOR])
         action, target = self.brain.decide(tick, self.teams)
         team_of = next((e for e, m in sorted(self.teams.items()) if self.predator_id in m), -1)

@@ -230,7 +230,7 @@ class WorldNode(Node):
                     f"predator {i} missed {self.offline_after} ticks in a row: offline")
         for i in self.actions.items:
             self.missed.answered(i)
-        if self.teams_inbox.complete:
+        if COORDINATOR in self.teams_inbox.items:
             self.teams = dict(self.teams_inbox.items[COORDINATOR])
         elif self.expect_coordinator:
             self.get_logger().warning(f"no teams for tick {self.world.tick}; keeping the last")

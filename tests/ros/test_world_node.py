@@ -1,0 +1,130 @@
+"""The world node alone: scripted stand-in robots, a late map subscriber, bad input."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from ros_helpers import spin_until
+
+from nav_msgs.msg import OccupancyGrid
+from pursuit_msgs.msg import Observation, PredatorAction, TeamAssignmentArray, WorldState
+from pursuit_sim.ros_interface import MAP_QOS, PROTOCOL_QOS, Topics
+from pursuit_sim.world_node import WorldNode
+
+pytestmark = pytest.mark.ros
+
+ROOT = Path(__file__).resolve().parents[2]
+N = 3
+
+
+class StandIns(Node):
+    """Answers every world state with seeded random actions (and empty teams)."""
+
+    def __init__(self, context, bad: bool = False):
+        super().__init__("stand_ins", context=context)
+        topics = Topics()
+        self.rng = np.random.default_rng(7)
+        self.bad = bad
+        self.states: list[WorldState] = []
+        self.actions = [self.create_publisher(PredatorAction, topics.action(i), PROTOCOL_QOS)
+                        for i in range(N)]
+        self.teams = self.create_publisher(TeamAssignmentArray, topics.teams, PROTOCOL_QOS)
+        self.create_subscription(WorldState, topics.world_state, self.on_state, PROTOCOL_QOS)
+        self.observations = [self.create_subscription(Observation, topics.observation(i),
+                                                      lambda m: None, PROTOCOL_QOS)
+                             for i in range(N)]
+
+    def on_state(self, state: WorldState) -> None:
+        self.states.append(state)
+        if state.finished:
+            return
+        self.teams.publish(TeamAssignmentArray(tick=state.tick))
+        if self.bad and state.tick == 2:
+            self.actions[0].publish(PredatorAction(tick=state.tick, predator_id=1, action=1))
+            self.actions[0].publish(PredatorAction(tick=state.tick + 5, predator_id=0))
+            self.actions[1].publish(PredatorAction(tick=state.tick, predator_id=1, action=9))
+        for i, publisher in enumerate(self.actions):
+            publisher.publish(PredatorAction(tick=state.tick, predator_id=i,
+                                             action=int(self.rng.integers(0, 5))))
+        if self.bad and state.tick == 3:
+            self.actions[2].publish(PredatorAction(tick=1, predator_id=2, action=0))
+
+
+def world(context, **params) -> WorldNode:
+    values = {"n_predators": N, "n_evaders": 2, "width": 12, "height": 10, "max_ticks": 12,
+              "start_grace": 0.1, **params}
+    return WorldNode(context=context, namespace="/pursuit",
+                     parameter_overrides=[Parameter(k, value=v) for k, v in values.items()])
+
+
+def test_world_steps_with_stand_ins_and_a_late_subscriber_gets_the_map(ros_context, executor):
+    node, robots = world(ros_context), StandIns(ros_context)
+    executor.add_node(node)
+    executor.add_node(robots)
+    late = None
+    try:
+        assert spin_until(executor, lambda: len(robots.states) >= 5, 30.0)
+        late = Node("late", context=ros_context)
+        maps = []
+        late.create_subscription(OccupancyGrid, Topics().map, maps.append, MAP_QOS)
+        executor.add_node(late)
+        assert spin_until(executor, lambda: maps and node.finished, 30.0)
+        assert maps[0].info.width == 12 and maps[0].info.height == 10
+        assert len(maps[0].data) == 120
+        ticks = [s.tick for s in robots.states if not s.finished]
+        assert ticks == list(range(12))
+        summary = node.summary()
+        assert summary["ticks"] == 12 and summary["missed_actions"] == 0
+    finally:
+        for n in (node, robots, late):
+            if n is not None:
+                n.destroy_node()
+
+
+def test_bad_actions_are_dropped_and_counted_not_fatal(ros_context, executor):
+    node, robots = world(ros_context), StandIns(ros_context, bad=True)
+    executor.add_node(node)
+    executor.add_node(robots)
+    try:
+        assert spin_until(executor, lambda: node.finished, 30.0)
+        dropped = node.summary()["dropped_messages"]
+        assert dropped.get("invalid") == 2      # wrong id on a topic; action 9
+        assert dropped.get("future") == 1       # five ticks ahead
+        assert dropped.get("stale") == 1        # tick 1 during tick 3
+        assert node.summary()["ticks"] == 12
+    finally:
+        node.destroy_node()
+        robots.destroy_node()
+
+
+def test_a_missing_robot_is_marked_offline_and_the_run_goes_on(ros_context, executor):
+    node = world(ros_context, expect_coordinator=False, action_timeout=0.05, offline_after=2,
+                 startup_timeout=0.2, max_ticks=5)
+    executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: node.finished, 30.0)
+        summary = node.summary()
+        assert summary["offline_predators"] == [0, 1, 2]
+        assert summary["missed_actions"] == 2 * N
+    finally:
+        node.destroy_node()
+
+
+@pytest.mark.parametrize("args, words", [
+    (["-p", "obstacle_ratio:=0.9"], "obstacle_ratio"),
+    (["-p", "topology:=sphere"], "topology"),
+    (["-p", "width:=2"], "width"),
+    (["-p", "evader_types:=[1, 7]", "-p", "n_evaders:=2"], "evader"),
+    (["-p", "width:=wide"], "width"),
+])
+def test_invalid_parameter_stops_the_node_with_one_line(args, words):
+    result = subprocess.run([str(ROOT / "scripts" / "world.sh"), "--ros-args", *args],
+                            capture_output=True, text=True, timeout=60, check=False)
+    assert result.returncode == 2, result.stderr
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and words in lines[0] and "Traceback" not in result.stderr, lines
