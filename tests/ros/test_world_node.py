@@ -7,12 +7,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from nav_msgs.msg import OccupancyGrid
+from pursuit_msgs.msg import Observation, PredatorAction, TeamAssignmentArray, WorldState
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from ros_helpers import spin_until
 
-from nav_msgs.msg import OccupancyGrid
-from pursuit_msgs.msg import Observation, PredatorAction, TeamAssignmentArray, WorldState
 from pursuit_sim.ros_interface import MAP_QOS, PROTOCOL_QOS, Topics
 from pursuit_sim.world_node import WorldNode
 

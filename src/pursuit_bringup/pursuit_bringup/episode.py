@@ -78,6 +78,9 @@ class HeadlessEpisode:
         self.teams: list[Team] = []
         self.log = EpisodeLog(grid.width, grid.height, grid.blocked.tolist(),
                               list(self.world.evader_types))
+        # Per tick, what crossed the protocol (None: not kept). Tests replay it to nodes.
+        self.trace: list[dict[str, Any]] | None = None
+        self._captured: list[int] = []
         self._log_cells()
 
     @property
@@ -105,6 +108,11 @@ class HeadlessEpisode:
             self.brains[i].merge_sightings(everything)
             actions[i], _ = self.brains[i].decide(tick, teams)
         result = world.step(actions, teams)
+        if self.trace is not None:
+            self.trace.append({"tick": tick, "online": online, "captured": self._captured,
+                               "sightings": own, "attributes": list(attributes.values()),
+                               "teams": list(self.teams), "actions": actions})
+        self._captured = [e.evader_id for e in result.captures]
         self.metrics.record(result)
         self.deliver_captures(result)
         self._log_tick(teams, result)
