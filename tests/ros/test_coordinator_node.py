@@ -76,8 +76,9 @@ def test_node_publishes_the_teams_the_core_forms(ros_context, executor, strategy
             state_pub.publish(state)
             for message in (*sightings, *attributes):
                 (sight_pub if isinstance(message, SightingArray) else attr_pub).publish(message)
-            assert spin_until(executor, lambda: published and published[-1].tick == state.tick,
-                              10.0), f"no teams for tick {state.tick}"
+            tick = state.tick
+            assert spin_until(executor, lambda t=tick: published and published[-1].tick == t,
+                              10.0), f"no teams for tick {tick}"
             got = [(t.evader_id, tuple(t.members), t.strategy, t.rule, t.support, t.confidence)
                    for t in published[-1].teams]
             want = [(t.evader_id, tuple(sorted(t.members)), t.strategy, t.rule, t.support,

@@ -372,8 +372,8 @@ def _typed(name: str, value: Any, kind: str) -> Any:
 
 def _check_output(output: str) -> None:
     if not output.strip():
-        raise SettingsError("output: required: the bag directory to create "
-                            "(-p output:=<dir>)")
+        raise SettingsError("output: required (the bag directory to create: "
+                            "-p output:=<dir>)")
     if Path(output).expanduser().exists():
         raise SettingsError(f"output: {output} already exists: choose a new bag directory")
 

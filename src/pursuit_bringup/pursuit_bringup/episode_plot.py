@@ -29,6 +29,8 @@ ROMAN = {1: "I", 2: "II", 3: "III", 4: "IV"}
 # Evaders are dashed and coloured by type (R predators needed), predators solid.
 TYPE_COLOURS = {1: "#1b9e77", 2: "#d95f02", 3: "#7570b3", 4: "#e7298a"}
 OBSTACLE, FREE = "#5a5a5a", "#ffffff"
+SPREAD = 0.4  # cells: predator lines fan out across this much of a cell
+LONG_RUN = 150  # ticks: beyond this, thinner and lighter predator lines
 
 
 def plot_episode(log: EpisodeLog, path: str | os.PathLike, title: str | None = None) -> Path:
@@ -83,13 +85,17 @@ def _track(log: EpisodeLog, column: int, evaders: bool) -> list[int]:
 
 
 def _draw_predators(ax, log: EpisodeLog) -> list:
+    """Solid lines, each shifted a little inside its cells so shared paths stay apart."""
     count = len(log.predator_cells[0]) if log.predator_cells else 0
     colours = _predator_colours(count)
+    long_run = len(log.predator_cells) > LONG_RUN
     handles = []
     for i in range(count):
         x, y = _xy(_track(log, i, evaders=False), log.width)
-        (line,) = ax.plot(x, y, "-", color=colours[i], linewidth=1.6, alpha=0.85, zorder=2,
-                          label=f"predator {i}")
+        shift = SPREAD * ((i + 0.5) / count - 0.5)
+        x, y = x + shift, y + shift
+        (line,) = ax.plot(x, y, "-", color=colours[i], linewidth=1.0 if long_run else 1.6,
+                          alpha=0.7 if long_run else 0.85, zorder=2, label=f"predator {i}")
         _ends(ax, x, y, colours[i], size=6)
         handles.append(line)
     return handles
@@ -103,6 +109,7 @@ def _predator_colours(count: int) -> list:
 
 
 def _draw_evaders(ax, log: EpisodeLog) -> list:
+    """Dashed lines by type; a captured evader restarts (hollow diamond) where it was put."""
     handles = []
     for j, kind in enumerate(log.evader_types):
         colour = TYPE_COLOURS.get(kind, "black")
@@ -111,11 +118,21 @@ def _draw_evaders(ax, log: EpisodeLog) -> list:
                           label=f"evader {j} (type {ROMAN.get(kind, kind)})")
         _ends(ax, x, y, colour, size=8)
         handles.append(line)
+    _draw_relocations(ax, log)
     return handles
 
 
+def _draw_relocations(ax, log: EpisodeLog) -> None:
+    for capture in log.captures:
+        cell = capture.get("relocated_to")
+        if cell is not None and cell >= 0:
+            colour = TYPE_COLOURS.get(capture["evader_type"], "black")
+            ax.plot(cell % log.width, cell // log.width, "D", markersize=7,
+                    markerfacecolor="white", markeredgecolor=colour, markeredgewidth=2, zorder=4)
+
+
 def _ends(ax, x: np.ndarray, y: np.ndarray, colour, size: float) -> None:
-    """Start as a hollow circle, end as a filled square."""
+    """Start as a hollow circle, the last cell as a filled square."""
     ax.plot(x[0], y[0], "o", markersize=size, markerfacecolor="white", markeredgecolor=colour,
             markeredgewidth=2, zorder=4)
     ax.plot(x[-1], y[-1], "s", markersize=size, color=colour, markeredgecolor="black",
@@ -123,20 +140,25 @@ def _ends(ax, x: np.ndarray, y: np.ndarray, colour, size: float) -> None:
 
 
 def _draw_captures(ax, log: EpisodeLog) -> list:
+    """A star per capture, labelled with type and tick; close labels are stacked."""
+    placed: list[tuple[int, int]] = []
     for capture in log.captures:
         cx, cy = capture["cell"] % log.width, capture["cell"] // log.width
         kind = capture["evader_type"]
         ax.plot(cx, cy, "*", markersize=17, color=TYPE_COLOURS.get(kind, "black"),
                 markeredgecolor="black", markeredgewidth=0.9, zorder=5)
+        near = sum(abs(cx - px) <= 3 and abs(cy - py) <= 1 for px, py in placed)
+        placed.append((cx, cy))
         ax.annotate(f"{ROMAN.get(kind, kind)} t{capture['tick']}", (cx, cy),
-                    xytext=(7, 6), textcoords="offset points", fontsize=8, weight="bold",
-                    zorder=6, bbox={"boxstyle": "round,pad=0.15", "fc": "white",
-                                    "ec": "none", "alpha": 0.8})
-    return [Line2D([], [], linestyle="", marker=m, color=c, markersize=s, markeredgecolor="black",
-                   markerfacecolor=f, label=lab)
-            for m, c, s, f, lab in (("o", "black", 7, "white", "start"),
-                                    ("s", "black", 7, "grey", "end"),
-                                    ("*", "black", 13, "gold", "capture (type, tick)"))]
+                    xytext=(7, 6 + 12 * near), textcoords="offset points", fontsize=8,
+                    weight="bold", zorder=6, bbox={"boxstyle": "round,pad=0.15", "fc": "white",
+                                                   "ec": "none", "alpha": 0.8})
+    return [Line2D([], [], linestyle="", marker=m, color="black", markersize=size,
+                   markeredgecolor="black", markerfacecolor=face, label=label)
+            for m, size, face, label in (("o", 7, "white", "start"),
+                                         ("s", 7, "grey", "end"),
+                                         ("D", 6, "white", "evader relocated after capture"),
+                                         ("*", 13, "gold", "capture (type, tick)"))]
 
 
 def _decorate(ax, log: EpisodeLog, title: str | None, handles: list) -> None:

@@ -10,11 +10,11 @@ from __future__ import annotations
 from typing import TextIO
 
 import rclpy
+from pursuit_msgs.msg import TeamAssignmentArray, WorldState
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
-from pursuit_msgs.msg import TeamAssignmentArray, WorldState
 from pursuit_sim.ros_interface import PROTOCOL_QOS, Topics
 
 from .run_config import RunConfig
