@@ -4,14 +4,24 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from nav_msgs.msg import OccupancyGrid
+from pursuit_msgs.msg import (
+    AttributeArray,
+    Cell,
+    EvaderState,
+    Observation,
+    PredatorAction,
+    PredatorState,
+    Sighting,
+    SightingArray,
+    TeamAssignment,
+    TeamAssignmentArray,
+    WorldState,
+)
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from ros_helpers import spin_until
 
-from nav_msgs.msg import OccupancyGrid
-from pursuit_msgs.msg import (AttributeArray, Cell, EvaderState, Observation, PredatorAction,
-                              PredatorState, Sighting, SightingArray, TeamAssignment,
-                              TeamAssignmentArray, WorldState)
 from pursuit_predator.predator_node import PredatorNode
 from pursuit_sim.grid import Grid
 from pursuit_sim.ros_interface import MAP_QOS, PROTOCOL_QOS, Topics
