@@ -14,6 +14,7 @@ the trajectory of the same run over ROS:
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
@@ -81,6 +82,7 @@ class HeadlessEpisode:
         # Per tick, what crossed the protocol (None: not kept). Tests replay it to nodes.
         self.trace: list[dict[str, Any]] | None = None
         self._captured: list[int] = []
+        self.wall_seconds: float | None = None
         self._log_cells()
 
     @property
@@ -133,16 +135,19 @@ class HeadlessEpisode:
                 brain.record_capture(event.evader_id, ended)
 
     def run(self, progress: Callable[[HeadlessEpisode], None] | None = None) -> dict[str, Any]:
+        started = time.perf_counter()
         while not self.done:
             self.step()
             if progress is not None:
                 progress(self)
+        self.wall_seconds = time.perf_counter() - started
         return self.summary()
 
     def summary(self) -> dict[str, Any]:
         offline = [i for i, up in enumerate(self.world.online) if not up]
         return episode_summary(self.metrics, self.config.to_dict(), runner="headless",
-                               width=self.world.grid.width, offline_predators=offline)
+                               width=self.world.grid.width, offline_predators=offline,
+                               wall_seconds=self.wall_seconds)
 
     def _log_cells(self) -> None:
         self.log.predator_cells.append(list(self.world.predator_cells))

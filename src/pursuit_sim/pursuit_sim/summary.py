@@ -23,7 +23,8 @@ def episode_summary(metrics: EpisodeMetrics, config: Mapping[str, Any], *,
                     runner: str, width: int,
                     dropped_messages: Mapping[str, int] | None = None,
                     missed_actions: int = 0,
-                    offline_predators: Iterable[int] = ()) -> dict[str, Any]:
+                    offline_predators: Iterable[int] = (),
+                    wall_seconds: float | None = None) -> dict[str, Any]:
     """The summary dict; ``config`` is the run's full configuration (RunConfig.to_dict)."""
     base = metrics.summary()
     world = config.get("world", {})
@@ -61,11 +62,12 @@ def episode_summary(metrics: EpisodeMetrics, config: Mapping[str, Any], *,
         "dropped_messages": dict(sorted((dropped_messages or {}).items())),
         "missed_actions": int(missed_actions),
         "offline_predators": sorted(int(p) for p in offline_predators),
+        "wall_seconds": None if wall_seconds is None else round(float(wall_seconds), 3),
     }
 
 
 # Fields that describe how a run went over the wire, not what happened in the world.
-TRANSPORT_FIELDS = ("runner", "dropped_messages", "missed_actions")
+TRANSPORT_FIELDS = ("runner", "dropped_messages", "missed_actions", "wall_seconds")
 
 
 def comparable(summary: Mapping[str, Any]) -> dict[str, Any]:

@@ -80,6 +80,8 @@ class WorldNode(Node):
         self._ready_since: float | None = None
         self._started = self._now()
         self._last_tick_time = 0.0
+        self._first_tick_time: float | None = None
+        self._end_time: float | None = None
         self._make_endpoints()
         self.create_timer(0.01, self._on_timer)
         self.get_logger().info(
@@ -148,6 +150,7 @@ class WorldNode(Node):
             self._ready_since = now
         elif now - self._ready_since >= self.start_grace:
             self.get_logger().info("every robot discovered; tick 0")
+            self._first_tick_time = self._now()
             self._begin_tick()
 
     # -- the tick ----------------------------------------------------------------------
@@ -250,21 +253,27 @@ class WorldNode(Node):
 
     def _finish_episode(self) -> None:
         self.phase = "finished"
+        self._end_time = self._now()
         self.state_pub.publish(self._state_message(self._stamp(), finished=True))
         summary = self.summary()
         if self.summary_path:
             write_summary(summary, self.summary_path)
+        rate = summary["ticks"] / max(summary["wall_seconds"] or 0.0, 1e-9)
         self.get_logger().info(
-            f"episode over after {summary['ticks']} ticks: {summary['n_captures']} captures, "
-            f"capture_time {summary['capture_time']}, censored {summary['censored']}")
+            f"episode over after {summary['ticks']} ticks ({rate:.0f} ticks/s): "
+            f"{summary['n_captures']} captures, capture_time {summary['capture_time']}, "
+            f"censored {summary['censored']}")
         self.finished = True
 
     def summary(self) -> dict:
         offline = [i for i, up in enumerate(self.world.online) if not up]
         dropped = Counter(self.dropped)
+        start = self._first_tick_time or self._started
+        wall = (self._end_time or self._now()) - start
         return episode_summary(self.metrics, self.run_config, runner="ros",
                                width=self.grid.width, dropped_messages=dropped,
-                               missed_actions=self.missed_actions, offline_predators=offline)
+                               missed_actions=self.missed_actions, offline_predators=offline,
+                               wall_seconds=wall)
 
     # -- helpers -----------------------------------------------------------------------
     def _drop(self, reason: str, what: str) -> None:
