@@ -61,16 +61,16 @@ class Feeder(Node):
 
 def test_robot_senses_acts_and_drops_bad_messages(ros_context, executor):
     robot = PredatorNode(context=ros_context, namespace="/pursuit/predator_0",
-                         parameter_overrides=[Parameter("id", value=0)])
+                         parameter_overrides=[Parameter("id", value=0),
+                                              Parameter("topology", value="bounded")])
     feeder = Feeder(ros_context)
     for n in (robot, feeder):
         executor.add_node(n)
     try:
-        assert spin_until(executor, lambda: feeder.state.get_subscription_count() > 0
-                          and feeder.actions is not None, 10.0)
+        assert spin_until(executor, lambda: feeder.state.get_subscription_count() > 0, 10.0)
         feeder.map.publish(occupancy_grid(Grid(np.zeros((H, W), bool), "bounded"),
                                           robot.get_clock().now().to_msg()))
-        spin_until(executor, lambda: robot.blocked is not None, 5.0)
+        assert spin_until(executor, lambda: robot.brain is not None, 5.0)
         here, other, evader = Cell(x=2, y=2), Cell(x=8, y=6), Cell(x=4, y=2)
         feeder.tick(0, here, other, evader)
         assert spin_until(executor, lambda: feeder.attributes and len(feeder.broadcasts) >= 1)

@@ -30,8 +30,10 @@ from pursuit_sim.ros_interface import (
     ParameterError,
     Topics,
     declare_dataclass,
+    declare_executor,
     declare_value,
     finite,
+    spin_until,
 )
 
 from .attributes import PredatorAttributes, Team
@@ -49,6 +51,7 @@ class CoordinatorNode(Node):
         self.params = CoordinatorParams(**declare_dataclass(self, CoordinatorParams)).validate()
         self.seed = declare_value(self, "seed", 0, "run seed (the coordinator's own stream)")
         self.topics = Topics(declare_value(self, "prefix", "/pursuit", "topic prefix"))
+        self.executor_kind = declare_executor(self)
         self.input_timeout = declare_value(self, "input_timeout", 2.0, "s")
         self.history_path = declare_value(self, "history_path", "", "history file")
         self.exit_on_finish = declare_value(self, "exit_on_finish", True, "")
@@ -71,7 +74,7 @@ class CoordinatorNode(Node):
         self.create_subscription(WorldState, t.world_state, self._on_state, PROTOCOL_QOS)
         self.create_subscription(SightingArray, t.sightings, self._on_sightings, PROTOCOL_QOS)
         self.create_subscription(AttributeArray, t.attributes, self._on_attributes, PROTOCOL_QOS)
-        self.create_timer(0.01, self._on_timer)
+        self.create_timer(0.05, self._on_timer)
         self.get_logger().info(f"coordinator: strategy {self.params.strategy}")
 
     def _history(self) -> History:
@@ -181,8 +184,7 @@ def main(argv: list[str] | None = None) -> int:
     node = None
     try:
         node = CoordinatorNode()
-        while rclpy.ok() and not (node.finished and node.exit_on_finish):
-            rclpy.spin_once(node, timeout_sec=0.1)
+        spin_until(node, lambda: node.finished and node.exit_on_finish, node.executor_kind)
         return 0
     except ParameterError as error:
         print(f"coordinator_node: {error}", file=sys.stderr)

@@ -30,7 +30,7 @@ from rclpy.node import Node
 from std_msgs.msg import Header
 
 from pursuit_sim.capture_probability import CaptureWeights
-from pursuit_sim.grid import Grid
+from pursuit_sim.grid import TOPOLOGIES, Grid
 from pursuit_sim.protocol import Deadline, TickInbox
 from pursuit_sim.ros_interface import (
     MAP_QOS,
@@ -38,8 +38,10 @@ from pursuit_sim.ros_interface import (
     ParameterError,
     Topics,
     declare_dataclass,
+    declare_executor,
     declare_value,
     from_cell,
+    spin_until,
     to_cell,
 )
 from pursuit_sim.ros_world_messages import blocked_from_occupancy
@@ -68,12 +70,16 @@ class PredatorNode(Node):
             raise ParameterError(f"parameter motion must be one of {', '.join(MOTIONS)}, "
                                  f"got {self.motion!r}")
         self.topics = Topics(declare_value(self, "prefix", "/pursuit", "topic prefix"))
+        self.executor_kind = declare_executor(self)
+        self.topology = declare_value(self, "topology", "torus", "torus | bounded (the world's)")
+        if self.topology not in TOPOLOGIES:
+            raise ParameterError(f"parameter topology must be one of {', '.join(TOPOLOGIES)}, "
+                                 f"got {self.topology!r}")
         self.input_timeout = declare_value(self, "input_timeout", 2.0, "s")
         self.expect_coordinator = declare_value(self, "expect_coordinator", True, "")
         self.exit_on_finish = declare_value(self, "exit_on_finish", True, "")
         if not self.input_timeout > 0:
             raise ParameterError(f"parameter input_timeout must be > 0, got {self.input_timeout}")
-        self.blocked = None
         self.brain: PredatorBrain | None = None
         self.n_predators = 0
         self.n_evaders = 0
@@ -89,13 +95,13 @@ class PredatorNode(Node):
         self.dropped: Counter = Counter()
         self.finished = False
         self._make_endpoints()
-        self.create_timer(0.01, self._on_timer)
+        self.create_timer(0.05, self._on_timer)
 
     def _make_endpoints(self) -> None:
         t, i = self.topics, self.predator_id
         self.sightings_pub = self.create_publisher(SightingArray, t.sightings, PROTOCOL_QOS)
         self.attributes_pub = self.create_publisher(AttributeArray, t.attributes, PROTOCOL_QOS)
-        self.action_pub = self.create_publisher(PredatorAction, t.action(i), PROTOCOL_QOS)
+        self.action_pub = None  # created once the brain is ready: the world waits for it
         self.create_subscription(OccupancyGrid, t.map, self._on_map, MAP_QOS)
         self.create_subscription(WorldState, t.world_state, self._on_state, PROTOCOL_QOS)
         self.create_subscription(Observation, t.observation(i), self._on_observation,
@@ -105,16 +111,31 @@ class PredatorNode(Node):
 
     # -- inputs ------------------------------------------------------------------------
     def _on_map(self, message: OccupancyGrid) -> None:
+        """Build the brain (its tables take a while) before announcing the action
+        topic: the world starts tick 0 only once every robot's action publisher exists,
+        so no robot is still busy building when the first tick arrives."""
+        if self.brain is not None:
+            return
         try:
-            self.blocked = blocked_from_occupancy(message)
+            blocked = blocked_from_occupancy(message)
         except ValueError as error:
             self._drop("invalid", f"map: {error}")
+            return
+        grid = Grid(blocked, self.topology)
+        self.brain = PredatorBrain(self.predator_id, grid, self.params, self.weights)
+        self.action_pub = self.create_publisher(PredatorAction, self.topics.action(
+            self.predator_id), PROTOCOL_QOS)
+        self.get_logger().info(f"predator {self.predator_id} ready on a "
+                               f"{grid.width}x{grid.height} {grid.topology} map")
 
     def _on_state(self, message: WorldState) -> None:
+        if self.brain is None:
+            self._drop("early", f"world state for tick {message.tick} before the map")
+            return
         if self.state is not None and message.tick < self.state.tick:
             self._drop("stale", f"world state for tick {message.tick}")
             return
-        if self.brain is None and not self._make_brain(message):
+        if not self._matches_world(message):
             return
         if message.finished:
             self.finished = True
@@ -122,21 +143,18 @@ class PredatorNode(Node):
         self.state = message
         self._try_sense()
 
-    def _make_brain(self, message: WorldState) -> bool:
-        if self.blocked is None:
-            self._drop("early", "world state before the map")
-            return False
-        if self.blocked.shape != (message.height, message.width):
+    def _matches_world(self, message: WorldState) -> bool:
+        grid = self.brain.grid
+        if message.topology != grid.topology:
+            raise ParameterError(f"parameter topology is {grid.topology!r} but the world's "
+                                 f"is {message.topology!r}; set -p topology:={message.topology}")
+        if (message.width, message.height) != (grid.width, grid.height):
             self._drop("invalid", "world state size differs from the map")
             return False
         if self.predator_id >= len(message.predators):
             raise ParameterError(f"parameter id must be < {len(message.predators)} (the "
                                  f"world's predators), got {self.predator_id}")
-        grid = Grid(self.blocked, message.topology)
         self.n_predators, self.n_evaders = len(message.predators), len(message.evaders)
-        self.brain = PredatorBrain(self.predator_id, grid, self.params, self.weights)
-        self.get_logger().info(f"predator {self.predator_id} ready on a "
-                               f"{grid.width}x{grid.height} {grid.topology} map")
         return True
 
     def _on_observation(self, message: Observation) -> None:
@@ -273,8 +291,7 @@ def main(argv: list[str] | None = None) -> int:
     node = None
     try:
         node = PredatorNode()
-        while rclpy.ok() and not (node.finished and node.exit_on_finish):
-            rclpy.spin_once(node, timeout_sec=0.1)
+        spin_until(node, lambda: node.finished and node.exit_on_finish, node.executor_kind)
         return 0
     except ParameterError as error:
         print(f"predator_node: {error}", file=sys.stderr)

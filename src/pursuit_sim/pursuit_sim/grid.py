@@ -85,12 +85,19 @@ class Grid:
     @cached_property
     def _move_table(self) -> np.ndarray:
         """``table[cell, action]``: the free cell reached, or -1 (obstacle or border)."""
+        cells = np.arange(self.n_cells)
+        xs, ys = cells % self.width, cells // self.width
         table = np.full((self.n_cells, len(ACTIONS)), -1, dtype=np.int64)
-        for cell in range(self.n_cells):
-            for action in ACTIONS:
-                target = self.move(cell, action)
-                if target is not None and not self.blocked_flat[target]:
-                    table[cell, action] = target
+        for action, (dx, dy) in enumerate(DELTAS):
+            tx, ty = xs + dx, ys + dy
+            if self.torus:
+                tx, ty = tx % self.width, ty % self.height
+                inside = np.ones(self.n_cells, dtype=bool)
+            else:
+                inside = (tx >= 0) & (tx < self.width) & (ty >= 0) & (ty < self.height)
+            target = np.where(inside, ty * self.width + tx, 0)
+            ok = inside & ~self.blocked_flat[target]
+            table[ok, action] = target[ok]
         return table
 
     def target(self, cell: int, action: int) -> int:
@@ -166,12 +173,11 @@ class Grid:
         Computed once per map with scipy's csgraph BFS; rows of obstacle cells are all
         UNREACHABLE except the zero diagonal.
         """
-        rows, cols = [], []
-        for cell in self.free_cells:
-            for nb in self._neighbours[cell]:
-                rows.append(cell)
-                cols.append(nb)
-        data = np.ones(len(rows), dtype=np.float64)
+        moves = self._move_table[:, 1:]
+        edges = (moves >= 0) & ~self.blocked_flat[:, None]
+        rows = np.nonzero(edges)[0]
+        cols = moves[edges]
+        data = np.ones(rows.size, dtype=np.float64)
         graph = csr_matrix((data, (rows, cols)), shape=(self.n_cells, self.n_cells))
         dist = shortest_path(graph, method="D", unweighted=True, directed=False)
         table = np.where(np.isfinite(dist), dist, UNREACHABLE).astype(np.int32)

@@ -142,3 +142,41 @@ def coerce(name: str, default: Any, value: Any) -> Any:
         return value
     kind = type(default).__name__ if not isinstance(default, tuple) else "list of integers"
     raise ParameterError(f"parameter {name} must be a {kind}, got {value!r}")
+
+
+# -- executors ----------------------------------------------------------------------------
+EXECUTORS = ("events", "single")
+
+
+def declare_executor(node) -> str:
+    """The ``executor`` parameter: ``events`` (rclpy's EventsExecutor, default: several
+    times the tick rate of the lockstep protocol) or ``single`` (SingleThreadedExecutor)."""
+    kind = declare_value(node, "executor", "events", "events | single")
+    if kind not in EXECUTORS:
+        raise ParameterError(f"parameter executor must be one of {', '.join(EXECUTORS)}, "
+                             f"got {kind!r}")
+    return kind
+
+
+def make_executor(kind: str, context=None):
+    if kind == "events":
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor(context=context)
+    from rclpy.executors import SingleThreadedExecutor
+
+    return SingleThreadedExecutor(context=context)
+
+
+def spin_until(node, done, kind: str = "events", period: float = 0.1) -> None:
+    """Spin ``node`` on its own executor until ``done()`` or shutdown (Ctrl-C)."""
+    import rclpy
+
+    executor = make_executor(kind, node.context)
+    executor.add_node(node)
+    try:
+        while rclpy.ok(context=node.context) and not done():
+            executor.spin_once(timeout_sec=period)
+    finally:
+        executor.remove_node(node)
+        executor.shutdown()

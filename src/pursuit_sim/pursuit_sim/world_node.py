@@ -36,8 +36,10 @@ from .ros_interface import (
     ParameterError,
     Topics,
     declare_dataclass,
+    declare_executor,
     declare_value,
     from_cell,
+    spin_until,
 )
 from .ros_markers import tick_markers
 from .summary import episode_summary, write_summary
@@ -53,6 +55,7 @@ class WorldNode(Node):
         super().__init__("world", **kwargs)
         self.config = WorldConfig(**declare_dataclass(self, WorldConfig)).validate()
         self.topics = Topics(declare_value(self, "prefix", "/pursuit", "topic prefix"))
+        self.executor_kind = declare_executor(self)
         self.action_timeout = self._positive("action_timeout", 2.0)
         self.startup_timeout = self._positive("startup_timeout", 60.0)
         self.start_grace = declare_value(self, "start_grace", 0.5, "s after discovery")
@@ -295,11 +298,9 @@ def main(argv: list[str] | None = None) -> int:
     node = None
     try:
         node = WorldNode()
-        while rclpy.ok() and not node.finished:
-            rclpy.spin_once(node, timeout_sec=0.1)
+        spin_until(node, lambda: node.finished, node.executor_kind)
         linger_until = node._now() + 1.0  # let the recorder and robots take the last state
-        while rclpy.ok() and node._now() < linger_until:
-            rclpy.spin_once(node, timeout_sec=0.05)
+        spin_until(node, lambda: node._now() >= linger_until, node.executor_kind, 0.05)
         return 0
     except ParameterError as error:
         print(f"world_node: {error}", file=sys.stderr)
