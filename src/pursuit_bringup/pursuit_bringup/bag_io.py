@@ -302,8 +302,10 @@ def read_bag(path: str | os.PathLike,
     with _opened(path) as reader:
         chosen = None if topics is None else set(topics)
         wanted = [c for c in reader.connections if chosen is None or c.topic in chosen]
-        store = reader_typestore(reader.connections)
         out: dict[str, list[tuple[int, Any]]] = {c.topic: [] for c in wanted}
+        if not wanted:
+            return out  # (rosbags reads every connection when given none)
+        store = reader_typestore(reader.connections)
         for conn, stamp, raw in reader.messages(connections=wanted):
             out[conn.topic].append((stamp, store.deserialize_cdr(raw, conn.msgtype)))
         _check_counts(Path(path), wanted, out)

@@ -179,7 +179,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     from .bag_io import BagError
 
     parser = argparse.ArgumentParser(prog="episode_plot", description=__doc__.split("\n")[0])
-    parser.add_argument("bag", help="rosbag2 directory written by pursuit_recorder")
+    parser.add_argument("bag", help="rosbag2 directory written by recorder_node")
     parser.add_argument("out", help="PNG file to write")
     parser.add_argument("--prefix", default="/pursuit", help="topic prefix of the run")
     parser.add_argument("--title", default=None, help="figure title")

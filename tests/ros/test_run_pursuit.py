@@ -1,0 +1,71 @@
+"""The whole graph as separate processes, through scripts/run_pursuit.sh."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+
+from pursuit_bringup.bag_io import read_bag
+from pursuit_bringup.episode import run_headless
+from pursuit_bringup.options import parse_run_args
+from pursuit_sim.summary import comparable
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+ROOT = Path(__file__).resolve().parents[2]
+SMALL = ["--predators", "4", "--evaders", "2", "--width", "16", "--height", "12",
+         "--seed", "5", "--ticks", "300"]
+
+
+def leftovers(marker: str) -> list[str]:
+    """Processes whose command line names this test's folder (none may survive)."""
+    result = subprocess.run(["pgrep", "-af", marker], capture_output=True, text=True,
+                            check=False)
+    return [line for line in result.stdout.splitlines() if "pgrep" not in line]
+
+
+def test_run_pursuit_records_a_bag_and_matches_headless(tmp_path):
+    out = tmp_path / "run"
+    result = subprocess.run([str(ROOT / "scripts" / "run_pursuit.sh"), *SMALL, "--out",
+                             str(out)], capture_output=True, text=True, timeout=300,
+                            check=False)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert leftovers(str(tmp_path)) == []
+    summary = json.loads((out / "summary.json").read_text())
+    _, config = parse_run_args("test", SMALL)
+    assert comparable(summary) == comparable(run_headless(config))
+    assert (out / "episode.png").stat().st_size > 10_000
+    topics = read_bag(out / "bag")
+    for name in ("map", "world_state", "teams", "sightings", "attributes", "markers",
+                 "predator_0/action", "predator_3/observation"):
+        assert f"/pursuit/{name}" in topics, sorted(topics)
+    states = [m for _, m in topics["/pursuit/world_state"]]
+    assert len([s for s in states if not s.finished]) == summary["ticks"]
+    assert states[-1].finished
+    assert (out.parent / "latest").exists() or (ROOT / "runs" / "latest").exists()
+
+
+def test_ctrl_c_stops_every_process_and_closes_the_bag(tmp_path):
+    out = tmp_path / "run"
+    process = subprocess.Popen([str(ROOT / "scripts" / "run_pursuit.sh"), *SMALL[:-2],
+                                "--ticks", "100000", "--evader-types", "4,4", "--out",
+                                str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+    world_log = out / "logs" / "world.log"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and process.poll() is None:
+        if world_log.exists() and "tick 0" in world_log.read_text(errors="replace"):
+            break
+        time.sleep(0.2)
+    time.sleep(1.0)  # some ticks into the pursuit
+    process.send_signal(signal.SIGINT)
+    stdout, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130, stdout + stderr
+    assert "interrupted" in stderr
+    assert leftovers(str(tmp_path)) == []
+    assert "/pursuit/world_state" in read_bag(out / "bag")
