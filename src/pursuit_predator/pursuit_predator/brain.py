@@ -10,7 +10,10 @@ Per tick, in the order of the lockstep protocol (architecture.md):
 
 Between ticks, ``record_capture`` reports the world's capture events. The brain holds
 no randomness: every choice is a deterministic function of its inputs, so robots fed the
-same messages compute consistent targets for each other.
+same messages compute consistent targets for each other. The interception state
+(``intercept.py``: the evaders' straight runs and which members are committed to a
+head-on interception) is such an input history: every robot updates it in ``decide``
+every tick, in a team or not, for every team, from the shared sightings and poses.
 """
 
 from __future__ import annotations
@@ -25,7 +28,8 @@ from pursuit_sim.perception import SightTable
 from .attributes import AttributeModel, RobotAttributes
 from .expectation import ExpectationMap, SightIndex, search_action
 from .forecast import forecast_all
-from .greedy import split_occupied, step_towards
+from .greedy import capturing_step, split_occupied, step_towards
+from .intercept import FlightTracker, plan_intercepts
 from .memory import Sighting, SightingMemory
 from .params import PredatorParams
 from .targets import assign_all_targets
@@ -74,6 +78,8 @@ class PredatorBrain:
         self._updated_tick: int | None = None
         self._joined = 0  # tick at which this robot joined its current team
         self._captured: dict[int, int] = {}  # evader id -> latest capture tick
+        self.flights = FlightTracker(grid)
+        self._committed: dict[int, tuple[int, int]] = {}  # pid -> (evader, heading)
 
     # -- inputs --------------------------------------------------------------------------
     @property
@@ -108,6 +114,7 @@ class PredatorBrain:
         """Evader ``evader_id`` was captured at the end of ``tick`` (and relocated)."""
         self.memory.forget(evader_id, tick)
         self._captured[evader_id] = int(tick)
+        self.flights.forget(evader_id)
 
     # -- outputs -------------------------------------------------------------------------
     def attributes(self, tick: int) -> list[RobotAttributes]:
@@ -123,32 +130,55 @@ class PredatorBrain:
         """(action, target cell) for this tick; target None while searching."""
         self._update_team(tick, teams)
         known = self.memory.known()
+        forecasts = self._forecasts(known) if teams else {}
+        intercepts, self._committed = self._intercepts(tick, teams, known, forecasts)
         if self.team is None or self.team not in self.memory:
             return self._search(tick, known), None
-        forecasts = self._forecasts(known)
-        target = self._targets(teams, known, forecasts).get(self.predator_id)
+        target = self._targets(teams, known, forecasts, intercepts).get(self.predator_id)
         if target is None:
             return self._search(tick, known), None
         ahead = [forecasts[s.evader_id] for s in known if s.tick == tick]
         hard, soft = split_occupied(self.predator_id, self.predator_cells, ahead)
+        if self.params.capture_step:
+            others = {c for pid, c in self.predator_cells.items() if pid != self.predator_id}
+            seen = [(forecasts[s.evader_id], s.evader_type) for s in known if s.tick == tick]
+            action = capturing_step(self.grid, self.cell, seen, others, hard | soft)
+            if action is not None:
+                return action, self.grid.target(self.cell, action)
         return step_towards(self.grid, self.cell, target, hard, soft), target
 
     def plan(self, teams: Teams) -> dict[int, int]:
         """Every team member's target as this robot computes it (the same on every
         robot with the same memory and poses); for checks and visualisation."""
         known = self.memory.known()
-        return self._targets(teams, known, self._forecasts(known))
+        forecasts = self._forecasts(known)
+        tick = self._updated_tick if self._updated_tick is not None else 0
+        intercepts, _ = self._intercepts(tick, teams, known, forecasts)
+        return self._targets(teams, known, forecasts, intercepts)
 
     # -- helpers -------------------------------------------------------------------------
     def _forecasts(self, known: Sequence[Sighting]) -> dict[int, int]:
         return forecast_all(self.grid, self.context.sight, known, self.predator_cells.values(),
                             self.params.forecast_model, self.weights)
 
-    def _targets(self, teams: Teams, known: Sequence[Sighting],
-                 forecasts: Mapping[int, int]) -> dict[int, int]:
+    def _targets(self, teams: Teams, known: Sequence[Sighting], forecasts: Mapping[int, int],
+                 intercepts: Mapping[int, int]) -> dict[int, int]:
         evader_cells = {s.evader_id: s.cell for s in known}
         return assign_all_targets(self.grid, teams, self.predator_cells, forecasts,
-                                  evader_cells, self.context.sight, self.params)
+                                  evader_cells, self.context.sight, self.params, intercepts)
+
+    def _intercepts(self, tick: int, teams: Teams, known: Sequence[Sighting],
+                    forecasts: Mapping[int, int]
+                    ) -> tuple[dict[int, int], dict[int, tuple[int, int]]]:
+        """(interception cells, new commitments); the flights advance once per tick."""
+        self.flights.observe(tick, known)
+        p = self.params
+        if not p.intercept or not teams:
+            return {}, {}
+        evader_cells = {s.evader_id: s.cell for s in known}
+        return plan_intercepts(self.grid, teams, self.predator_cells, forecasts, evader_cells,
+                               self.flights.flights, self._committed, tick,
+                               p.intercept_after)
 
     def _search(self, tick: int, known: Sequence[Sighting]) -> int:
         """Local-max search; never into a cell held now by another predator or by an

@@ -6,6 +6,9 @@ surely still be occupied when this robot moves (evaders, higher-id predators) ar
 *hard*: never entered. Cells of lower-id predators are *soft*: they move first and may
 leave, so entering is allowed but a free cell at the same distance is preferred.
 Staying is always a candidate, so a step never increases the path length to the goal.
+
+``capturing_step`` (ours, ``PredatorParams.capture_step``) overrides the step when a
+single move completes a capture of any evader at its forecast cell.
 """
 
 from __future__ import annotations
@@ -46,3 +49,26 @@ def split_occupied(predator_id: int, predator_cells: Mapping[int, int],
         elif pid < predator_id:
             soft.add(c)
     return frozenset(hard), frozenset(soft - hard)
+
+
+def capturing_step(grid: Grid, cell: int, evaders: Collection[tuple[int, int]],
+                   others: Collection[int], hard: Collection[int] = ()) -> int | None:
+    """An action after which an evader at its forecast cell is captured, else None.
+
+    ``evaders`` are (forecast cell, type), ``others`` the other predators' cells (taken
+    to stay). The step must add this robot to the evader's sides and complete rule 1 (R
+    predators adjacent) or rule 2 (every free side a predator). First evader in the
+    given order, then the lowest action.
+    """
+    for c_hat, kind in evaders:
+        sides = grid.neighbours(c_hat)
+        if cell in sides:
+            continue
+        held = [s for s in sides if s in others]
+        for action in ACTIONS[1:]:
+            target = grid.target(cell, action)
+            if target < 0 or target in hard or target not in sides or target in others:
+                continue
+            if len(held) + 1 >= kind or len(held) + 1 == len(sides):
+                return action
+    return None

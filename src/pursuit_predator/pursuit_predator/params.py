@@ -52,6 +52,19 @@ class PredatorParams:
 
     Target conflicts (spec 4): the contribution P = k1 dDC + k2 dOC + k3 dEC uses the
     weights ``k_dc``, ``k_oc``, ``k_ec`` (the paper's k1..k3 of P, not the items k1..k6).
+
+    Interception (ours, ``intercept.py``; switch ``intercept``): a member behind an
+    evader that has fled in a straight line for ``intercept_after`` consecutive ticks
+    can never close the gap (both move one cell a tick); it heads for the point where
+    it meets the evader head-on instead, the other way round on a torus lane. Default
+    10 ticks: over seeds 0..159 of the default setting no episode is censored for any
+    value from 3 to 40; 3 to 6 turn members round on the short straight runs of an
+    ordinary chase (mean capture time +10 to +40 %), 10 to 25 are equally good.
+
+    ``capture_step`` (ours): a team member whose single step completes a capture of any
+    evader (by its forecast, the other predators taken to stay) takes that step instead
+    of its own; a member of one team parked next to another team's evader no longer
+    shields it from its own team's approach.
     """
 
     radius: float = 3.0
@@ -73,6 +86,9 @@ class PredatorParams:
     k_dc: float = 1.0 / 3.0
     k_oc: float = 1.0 / 3.0
     k_ec: float = 1.0 / 3.0
+    intercept: bool = True
+    intercept_after: int = 10
+    capture_step: bool = True
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any]) -> PredatorParams:
@@ -100,6 +116,9 @@ class PredatorParams:
         for name in ("step_cost", "comm_cost", "failure_penalty", "exit_penalty",
                      "k_dc", "k_oc", "k_ec"):
             _check_real(name, getattr(self, name), 0.0, math.inf)
+        _check_bool("intercept", self.intercept)
+        _check_int("intercept_after", self.intercept_after, 1)
+        _check_bool("capture_step", self.capture_step)
         return self
 
 
@@ -114,6 +133,11 @@ def _is_real(value: Any) -> bool:
 def _check_real(name: str, value: Any, low: float, high: float) -> None:
     if not _is_real(value) or math.isnan(value) or not low <= value <= high:
         _fail(f"{name} must be a number in [{low:g}, {high:g}], got {value!r}")
+
+
+def _check_int(name: str, value: Any, low: int) -> None:
+    if not isinstance(value, int) or isinstance(value, bool) or value < low:
+        _fail(f"{name} must be an integer >= {low}, got {value!r}")
 
 
 def _check_positive(name: str, value: Any) -> None:

@@ -9,6 +9,13 @@ its own entry.
    members by id, targets by cell index). A member's preference list is its assigned
    target first, then its team's other targets by path length (ties: lower cell).
    Members left over by the assignment (more members than targets) do not compete.
+   A target that another evader will hold after its move (its forecast) cannot be
+   taken while that evader stays, so (ours) such *held* targets come last: the
+   assignment fills the open sides first (their cost carries a penalty larger than
+   any path), and held ones go only to members beyond the open sides, who then stand
+   ready for the moment the other evader leaves. Without this, a member one step from
+   both an open side and a held one took the held side on the cell-index tie and
+   waited there, next to an evader it could have captured with one step.
 2. Conflicts over a cell (two teams' targets overlap, or a loser falls back onto a
    teammate's cell) are settled by deferred acceptance: members propose down their
    lists in id order (FIFO), a cell keeps the winner of holder against proposer, the
@@ -25,6 +32,8 @@ its own entry.
 3. A member left over, or whose list runs out, heads for its team's nearest target
    anyway (path, then lower cell: it queues behind the holder). A team whose c^ has no
    free neighbour targets c^ itself.
+4. A member that intercepts (``intercept.py``: behind an evader fleeing down a lane)
+   keeps its interception cell and is left out of steps 1 and 2.
 
 The contribution (our reconstruction): P is the change of the evader model's raw terms
 DC, OC, EC at c^ (``pursuit_sim.capture_probability``) when the member moves from its
@@ -34,7 +43,7 @@ range: dX = X(c^, S - {cell} + {target}) - X(c^, S).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,6 +60,7 @@ from pursuit_sim.perception import SightTable
 from .params import PredatorParams
 
 P_TOLERANCE = 1e-12
+HELD_PENALTY = float(2 ** 40)  # above any path length (UNREACHABLE is 2**31 - 1)
 
 
 @dataclass(frozen=True)
@@ -90,12 +100,14 @@ def team_targets(grid: Grid, forecast: int) -> tuple[int, ...]:
     return tuple(sorted(grid.neighbours(forecast))) or (forecast,)
 
 
-def preference_lists(grid: Grid, member_cells: Sequence[int],
-                     targets: Sequence[int]) -> list[list[int]]:
+def preference_lists(grid: Grid, member_cells: Sequence[int], targets: Sequence[int],
+                     held: Collection[int] = ()) -> list[list[int]]:
     """Per member: its min-total-path-length target first, then the rest by distance;
-    an empty list for a member the assignment leaves over."""
+    an empty list for a member the assignment leaves over. Targets in ``held`` cost
+    ``HELD_PENALTY`` extra (so they come after every open target)."""
     rows = grid.distance_rows
-    cost = np.array([[rows[m][t] for t in targets] for m in member_cells], dtype=np.float64)
+    cost = np.array([[rows[m][t] + (HELD_PENALTY if t in held else 0) for t in targets]
+                     for m in member_cells], dtype=np.float64)
     rows_idx, cols_idx = linear_sum_assignment(cost)
     assigned = dict(zip(rows_idx.tolist(), cols_idx.tolist(), strict=True))
     prefs = []
@@ -109,10 +121,12 @@ def preference_lists(grid: Grid, member_cells: Sequence[int],
     return prefs
 
 
-def nearest_target(grid: Grid, cell: int, targets: Sequence[int]) -> int:
-    """The target nearest ``cell`` by path (ties: lower cell index)."""
+def nearest_target(grid: Grid, cell: int, targets: Sequence[int],
+                   held: Collection[int] = ()) -> int:
+    """The open target nearest ``cell`` by path (ties: lower cell index); a held one
+    only when every target is held."""
     row = grid.distance_rows[cell]
-    return min(targets, key=lambda t: (row[t], t))
+    return min(targets, key=lambda t: (t in held, row[t], t))
 
 
 def contribution(scene: Scene, member: Member, target: int) -> float:
@@ -173,12 +187,16 @@ def resolve(scene: Scene, members: Sequence[Member], prefs: Mapping[int, Sequenc
 def assign_all_targets(grid: Grid, teams: Mapping[int, Sequence[int]],
                        predator_cells: Mapping[int, int], forecasts: Mapping[int, int],
                        evader_cells: Mapping[int, int], sight: SightTable,
-                       params: PredatorParams) -> dict[int, int]:
+                       params: PredatorParams,
+                       intercepts: Mapping[int, int] | None = None) -> dict[int, int]:
     """predator id -> target cell for every member of every team with a forecast.
 
     Teams whose evader has no forecast (nobody remembers it) are skipped, as are
     members without a known pose; a predator listed twice keeps its lowest evader id.
+    Members in ``intercepts`` (``intercept.plan_intercepts``) take that cell and no part
+    in their team's assignment or the conflicts.
     """
+    intercepts = intercepts or {}
     scene = Scene(grid, sight, params, predator_cells, forecasts, evader_cells)
     members: list[Member] = []
     prefs: dict[int, list[int]] = {}
@@ -191,15 +209,21 @@ def assign_all_targets(grid: Grid, teams: Mapping[int, Sequence[int]],
         if not ids:
             continue
         taken.update(ids)
+        ids = [p for p in ids if p not in intercepts]
+        if not ids:
+            continue
         team = [_member(scene, pid, eid) for pid in ids]
         targets = team_targets(grid, forecasts[eid])
+        held = {c for other, c in forecasts.items() if other != eid}
         cells = [m.cell for m in team]
-        for pid, cell, pref in zip(ids, cells, preference_lists(grid, cells, targets),
+        for pid, cell, pref in zip(ids, cells, preference_lists(grid, cells, targets, held),
                                    strict=True):
             prefs[pid] = pref
-            queue_for[pid] = nearest_target(grid, cell, targets)
+            queue_for[pid] = nearest_target(grid, cell, targets, held)
         members.extend(team)
-    return resolve(scene, members, prefs, queue_for)
+    out = resolve(scene, members, prefs, queue_for)
+    out.update((pid, cell) for pid, cell in intercepts.items() if pid in taken)
+    return out
 
 
 def _member(scene: Scene, pid: int, eid: int) -> Member:

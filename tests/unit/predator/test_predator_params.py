@@ -14,6 +14,7 @@ def test_defaults_are_the_specs_and_valid():
     assert (p.radius, p.alpha, p.beta_spare, p.beta_busy) == (3.0, 0.8, 0.2, -0.2)
     assert p.forecast_model == "intelligent"
     assert p.fallback is True
+    assert (p.intercept, p.intercept_after, p.capture_step) == (True, 10, True)
 
 
 @pytest.mark.parametrize(("field", "value", "message"), [
@@ -27,6 +28,10 @@ def test_defaults_are_the_specs_and_valid():
     ("eta", float("nan"), "eta must be a number in [0, inf]"),
     ("step_cost", -1.0, "step_cost must be a number in [0, inf]"),
     ("k_ec", -0.5, "k_ec must be a number in [0, inf]"),
+    ("intercept", 1, "intercept must be true or false"),
+    ("intercept_after", 0, "intercept_after must be an integer >= 1"),
+    ("intercept_after", 2.5, "intercept_after must be an integer >= 1"),
+    ("capture_step", "yes", "capture_step must be true or false"),
 ])
 def test_validate_names_parameter_and_range(field, value, message):
     with pytest.raises(ValueError) as err:
