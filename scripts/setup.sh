@@ -138,6 +138,9 @@ if [ -z "\${PURSUIT_ENV_SOURCED:-}" ]; then
   export RMW_IMPLEMENTATION="\${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
   # lark (under rosidl) imports sre_parse: a DeprecationWarning in every node's log.
   [ -n "\${PYTHONWARNINGS:-}" ] || export PYTHONWARNINGS="ignore:module 'sre_:DeprecationWarning"
+  # Fast DDS writer timing of the stack (see the file for why).
+  export FASTRTPS_DEFAULT_PROFILES_FILE="\${FASTRTPS_DEFAULT_PROFILES_FILE:-$root/src/pursuit_bringup/config/fastdds.xml}"
+  export FASTDDS_DEFAULT_PROFILES_FILE="\${FASTDDS_DEFAULT_PROFILES_FILE:-$root/src/pursuit_bringup/config/fastdds.xml}"
   # One machine by default; set SUBNET (and a shared ROS_DOMAIN_ID) to run across hosts.
   export ROS_AUTOMATIC_DISCOVERY_RANGE="\${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
   # colcon's setup files read unset variables: source them without nounset.

@@ -34,13 +34,14 @@ def world_parameters(config: RunConfig, **extra) -> list[Parameter]:
 
 
 def coordinator_parameters(config: RunConfig, **extra) -> list[Parameter]:
-    return _params({**asdict(config.coordinator), "seed": config.seed, **extra})
+    return _params({**asdict(config.coordinator), "seed": config.seed,
+                    "n_predators": config.world.n_predators, **extra})
 
 
 def predator_parameters(config: RunConfig, predator_id: int, **extra) -> list[Parameter]:
     w = config.world
     return _params({**asdict(config.predator), "id": predator_id, "motion": config.motion,
-                    "topology": w.topology,
+                    "topology": w.topology, "n_predators": w.n_predators,
                     "l1": w.l1, "l2": w.l2, "l3": w.l3, "l4": w.l4, **extra})
 
 

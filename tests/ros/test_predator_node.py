@@ -62,7 +62,8 @@ class Feeder(Node):
 def test_robot_senses_acts_and_drops_bad_messages(ros_context, executor):
     robot = PredatorNode(context=ros_context, namespace="/pursuit/predator_0",
                          parameter_overrides=[Parameter("id", value=0),
-                                              Parameter("topology", value="bounded")])
+                                              Parameter("topology", value="bounded"),
+                                              Parameter("n_predators", value=2)])
     feeder = Feeder(ros_context)
     for n in (robot, feeder):
         executor.add_node(n)

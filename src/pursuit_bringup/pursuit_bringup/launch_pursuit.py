@@ -128,7 +128,7 @@ def run(argv: list[str] | None = None) -> int:
 def _watch(group: ProcessGroup, world, progress, timeout: float) -> int:
     deadline = time.monotonic() + timeout
     while world.running:
-        progress.poll()
+        progress.poll(timeout=0.1)
         broken = [m for m in group.failed() if m is not world]
         if broken:
             first = broken[0]
@@ -139,7 +139,6 @@ def _watch(group: ProcessGroup, world, progress, timeout: float) -> int:
             print(f"\nrun_pursuit: no end after {timeout:g} s; stopping (see logs/)",
                   file=sys.stderr)
             return 1
-        time.sleep(0.05)
     progress.poll()
     if world.process.returncode != 0:
         print(f"\nrun_pursuit: the world exited with status {world.process.returncode}:\n"

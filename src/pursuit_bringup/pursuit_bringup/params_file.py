@@ -42,9 +42,10 @@ def node_parameters(config: RunConfig, prefix: str = "/pursuit",
     if "action" in timeouts:
         world["action_timeout"] = float(timeouts["action"])
     coordinator = {**asdict(config.coordinator), "seed": w.seed, "prefix": prefix,
+                   "n_predators": w.n_predators,
                    "history_path": history_path}
     predator = {**asdict(config.predator), "motion": config.motion, "prefix": prefix,
-                "topology": w.topology,
+                "topology": w.topology, "n_predators": w.n_predators,
                 "l1": w.l1, "l2": w.l2, "l3": w.l3, "l4": w.l4}
     if "input" in timeouts:
         coordinator["input_timeout"] = predator["input_timeout"] = float(timeouts["input"])

@@ -56,8 +56,10 @@ class ProgressLine:
         return (f"tick {self.tick}/{w.max_ticks} | captures {self.captures}/{w.n_evaders} | "
                 f"teams {teams or '-'}")
 
-    def poll(self) -> None:
-        for _ in range(20):
+    def poll(self, timeout: float = 0.0) -> None:
+        """Take what has arrived (waiting up to ``timeout`` s for it), then redraw."""
+        self.executor.spin_once(timeout_sec=timeout)
+        for _ in range(4):
             self.executor.spin_once(timeout_sec=0)
         if self.tty:
             self.out.write("\r\033[K" + self.text())

@@ -52,6 +52,10 @@ class CoordinatorNode(Node):
         self.seed = declare_value(self, "seed", 0, "run seed (the coordinator's own stream)")
         self.topics = Topics(declare_value(self, "prefix", "/pursuit", "topic prefix"))
         self.executor_kind = declare_executor(self)
+        self.expected_predators = declare_value(self, "n_predators", 10, "robots in the run")
+        if self.expected_predators < 1:
+            raise ParameterError(f"parameter n_predators must be >= 1, got "
+                                 f"{self.expected_predators}")
         self.input_timeout = declare_value(self, "input_timeout", 2.0, "s")
         self.history_path = declare_value(self, "history_path", "", "history file")
         self.exit_on_finish = declare_value(self, "exit_on_finish", True, "")
@@ -70,12 +74,11 @@ class CoordinatorNode(Node):
         self.dropped: Counter = Counter()
         self.finished = False
         t = self.topics
-        self.teams_pub = self.create_publisher(TeamAssignmentArray, t.teams, PROTOCOL_QOS)
+        self.teams_pub = None  # created once every input is discovered: robots wait for it
         self.create_subscription(WorldState, t.world_state, self._on_state, PROTOCOL_QOS)
         self.create_subscription(SightingArray, t.sightings, self._on_sightings, PROTOCOL_QOS)
         self.create_subscription(AttributeArray, t.attributes, self._on_attributes, PROTOCOL_QOS)
         self.create_timer(0.05, self._on_timer)
-        self.get_logger().info(f"coordinator: strategy {self.params.strategy}")
 
     def _history(self) -> History:
         if not self.history_path:
@@ -91,6 +94,9 @@ class CoordinatorNode(Node):
             self._drop("stale", f"world state for tick {message.tick}")
             return
         self.n_predators, self.n_evaders = len(message.predators), len(message.evaders)
+        if self.n_predators != self.expected_predators:
+            raise ParameterError(f"parameter n_predators is {self.expected_predators} but the "
+                                 f"world has {self.n_predators} predators")
         if message.finished:
             self._finish(message.tick)
             return
@@ -148,12 +154,29 @@ class CoordinatorNode(Node):
         attributes = {(a.predator_id, a.evader_id): a
                       for _, rows in self.attributes.in_order() for a in rows}
         teams = self.coordinator.step(tick, self.registry.infos(), attributes, self.online)
+        if self.teams_pub is None:  # the world started without waiting for us
+            self.teams_pub = self.create_publisher(TeamAssignmentArray, self.topics.teams,
+                                                   PROTOCOL_QOS)
         self.teams_pub.publish(TeamAssignmentArray(
             header=Header(stamp=self.get_clock().now().to_msg(), frame_id="map"),
             tick=tick, teams=[team_message(t) for t in teams]))
         self.published_tick = tick
 
+    def _announce_if_ready(self) -> None:
+        """Create the teams publisher once the world's state and every robot's sightings
+        and attributes publishers are discovered (the robots, and through them the world,
+        wait for it before tick 0; see the predator node)."""
+        t = self.topics
+        if self.teams_pub is not None or (
+                self.count_publishers(t.world_state) < 1
+                or self.count_publishers(t.sightings) < self.expected_predators
+                or self.count_publishers(t.attributes) < self.expected_predators):
+            return
+        self.teams_pub = self.create_publisher(TeamAssignmentArray, t.teams, PROTOCOL_QOS)
+        self.get_logger().info(f"coordinator ready: strategy {self.params.strategy}")
+
     def _on_timer(self) -> None:
+        self._announce_if_ready()
         if self.deadline.expired:
             self._try_form(timed_out=True)
 

@@ -75,6 +75,10 @@ class PredatorNode(Node):
         if self.topology not in TOPOLOGIES:
             raise ParameterError(f"parameter topology must be one of {', '.join(TOPOLOGIES)}, "
                                  f"got {self.topology!r}")
+        self.expected_predators = declare_value(self, "n_predators", 10, "robots in the run")
+        if self.expected_predators < 1:
+            raise ParameterError(f"parameter n_predators must be >= 1, got "
+                                 f"{self.expected_predators}")
         self.input_timeout = declare_value(self, "input_timeout", 2.0, "s")
         self.expect_coordinator = declare_value(self, "expect_coordinator", True, "")
         self.exit_on_finish = declare_value(self, "exit_on_finish", True, "")
@@ -123,8 +127,32 @@ class PredatorNode(Node):
             return
         grid = Grid(blocked, self.topology)
         self.brain = PredatorBrain(self.predator_id, grid, self.params, self.weights)
-        self.action_pub = self.create_publisher(PredatorAction, self.topics.action(
-            self.predator_id), PROTOCOL_QOS)
+        self._announce_if_ready()
+
+    def _announce_if_ready(self) -> None:
+        """Create the action publisher once this robot sees every input it waits for.
+
+        Its inputs: the world's state and its observation, the coordinator's teams, and
+        every robot's sightings (``n_predators`` publishers). DDS discovery is each
+        participant's own view and takes a while on a loaded machine, and the world
+        starts tick 0 only when every robot's action publisher exists; so announcing
+        late, not early, is what keeps the first tick from timing out.
+        """
+        if self.action_pub is not None or self.brain is None:
+            return
+        t = self.topics
+        readers = self.expected_predators + (1 if self.expect_coordinator else 0)
+        if (self.count_publishers(t.world_state) < 1
+                or self.count_publishers(t.observation(self.predator_id)) < 1
+                or self.count_publishers(t.sightings) < self.expected_predators
+                or self.sightings_pub.get_subscription_count() < readers
+                or (self.expect_coordinator and (
+                    self.count_publishers(t.teams) < 1
+                    or self.attributes_pub.get_subscription_count() < 1))):
+            return
+        self.action_pub = self.create_publisher(PredatorAction, t.action(self.predator_id),
+                                                PROTOCOL_QOS)
+        grid = self.brain.grid
         self.get_logger().info(f"predator {self.predator_id} ready on a "
                                f"{grid.width}x{grid.height} {grid.topology} map")
 
@@ -151,6 +179,9 @@ class PredatorNode(Node):
         if (message.width, message.height) != (grid.width, grid.height):
             self._drop("invalid", "world state size differs from the map")
             return False
+        if len(message.predators) != self.expected_predators:
+            raise ParameterError(f"parameter n_predators is {self.expected_predators} but the "
+                                 f"world has {len(message.predators)} predators")
         if self.predator_id >= len(message.predators):
             raise ParameterError(f"parameter id must be < {len(message.predators)} (the "
                                  f"world's predators), got {self.predator_id}")
@@ -273,10 +304,14 @@ class PredatorNode(Node):
                                  has_target=target is not None, team_evader_id=team_of)
         if target is not None:
             message.target = to_cell(target, self.brain.grid.width)
+        if self.action_pub is None:  # the world started without waiting for us
+            self.action_pub = self.create_publisher(
+                PredatorAction, self.topics.action(self.predator_id), PROTOCOL_QOS)
         self.action_pub.publish(message)
         self.acted_tick = tick
 
     def _on_timer(self) -> None:
+        self._announce_if_ready()
         if self.deadline.expired:
             self._try_act(timed_out=True)
 

@@ -41,7 +41,7 @@ class TickInbox(Generic[T]):
         """Start collecting for ``tick``; held messages for it move in."""
         if expected is not None:
             self.senders = frozenset(expected)
-        held_tick = None if self.tick is None else self.tick + 1
+        held_tick = 0 if self.tick is None else self.tick + 1  # held: current tick + 1
         early = self.held if held_tick == tick else {}
         self.tick = tick
         self.items = {s: m for s, m in early.items() if s in self.senders}

@@ -65,6 +65,8 @@ class WorldNode(Node):
         self.run_config = self._run_config(declare_value(self, "run_config", "", "JSON"))
         self.tick_period = declare_value(self, "tick_period", 0.0, "min s per tick")
         self.frame_id = declare_value(self, "frame_id", "map", "")
+        self.markers_hz = declare_value(self, "markers_hz", 10.0, "RViz markers per second")
+        self._markers_time = -1e9
         if self.offline_after < 1:
             raise ParameterError(f"parameter offline_after must be >= 1, got {self.offline_after}")
         self.world = World(self.config)
@@ -137,7 +139,11 @@ class WorldNode(Node):
                 return False
             if self.obs_pubs[i].get_subscription_count() < 1:
                 return False
-        return not self.expect_coordinator or self.count_publishers(t.teams) >= 1
+        if not self.expect_coordinator:
+            return True
+        readers = self.config.n_predators + 1  # every robot and the coordinator
+        return self.count_publishers(t.teams) >= 1 and \
+            self.state_pub.get_subscription_count() >= readers
 
     def _wait_for_graph(self) -> None:
         now = self._now()
@@ -169,12 +175,22 @@ class WorldNode(Node):
         for i in range(self.config.n_predators):
             seen = world.observe(i)
             self.obs_pubs[i].publish(wm.observation(tick, i, seen, width, stamp, self.frame_id))
-        self.marker_pub.publish(tick_markers(
-            self.grid, stamp, world.predator_cells, world.online, world.evader_cells,
-            world.evader_types, self.teams, self.frame_id))
+        self._publish_markers(stamp)
         self.phase = "acting"
         self.deadline.start()
         self._last_tick_time = self._now()
+
+    def _publish_markers(self, stamp, force: bool = False) -> None:
+        """RViz markers, at most ``markers_hz`` times a second (building them costs more
+        than the rest of the world's tick, and a viewer needs no more)."""
+        now = self._now()
+        if not force and (self.markers_hz <= 0 or now - self._markers_time < 1.0 / self.markers_hz):
+            return
+        self._markers_time = now
+        world = self.world
+        self.marker_pub.publish(tick_markers(
+            self.grid, stamp, world.predator_cells, world.online, world.evader_cells,
+            world.evader_types, self.teams, self.frame_id))
 
     def _state_message(self, stamp, finished: bool = False) -> WorldStateMsg:
         w = self.world
@@ -257,7 +273,9 @@ class WorldNode(Node):
     def _finish_episode(self) -> None:
         self.phase = "finished"
         self._end_time = self._now()
-        self.state_pub.publish(self._state_message(self._stamp(), finished=True))
+        stamp = self._stamp()
+        self.state_pub.publish(self._state_message(stamp, finished=True))
+        self._publish_markers(stamp, force=True)
         summary = self.summary()
         if self.summary_path:
             write_summary(summary, self.summary_path)
