@@ -35,6 +35,10 @@ class StandIns(Node):
                         for i in range(N)]
         self.teams = self.create_publisher(TeamAssignmentArray, topics.teams, PROTOCOL_QOS)
         self.create_subscription(WorldState, topics.world_state, self.on_state, PROTOCOL_QOS)
+        # The world starts once its state reaches every robot and the coordinator.
+        self.listeners = [self.create_subscription(WorldState, topics.world_state,
+                                                   lambda m: None, PROTOCOL_QOS)
+                          for _ in range(N)]
         self.observations = [self.create_subscription(Observation, topics.observation(i),
                                                       lambda m: None, PROTOCOL_QOS)
                              for i in range(N)]
