@@ -31,3 +31,24 @@ def test_ros_run_equals_headless_run(ros_context, executor, seed):
     assert ros["missed_actions"] == 0
     assert ros["dropped_messages"] == {}
     assert comparable(ros) == comparable(headless)
+
+
+def test_paper_setting_captures_every_type_and_equals_headless(ros_context, executor):
+    """The paper's map (36 x 25 torus), 10 robot nodes, the coordinator and the world in
+    one process: one evader of each type I..IV is captured within the tick limit
+    (seed 32 is one of the seeds where the four captures are of four types)."""
+    config = RunConfig().with_world(seed=32)
+    world, coordinator, robots = build_graph(ros_context, config)
+    nodes = [world, coordinator, *robots]
+    for node in nodes:
+        executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: world.finished, timeout=240.0)
+        ros = world.summary()
+    finally:
+        for node in nodes:
+            node.destroy_node()
+    assert not ros["censored"]
+    assert sorted(c["type"] for c in ros["captures"]) == [1, 2, 3, 4]
+    assert all(c["assigned"] for c in ros["captures"])
+    assert comparable(ros) == comparable(run_headless(config))

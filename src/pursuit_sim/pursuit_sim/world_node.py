@@ -257,6 +257,10 @@ class WorldNode(Node):
         elif self.expect_coordinator:
             self.get_logger().warning(f"no teams for tick {self.world.tick}; keeping the last")
         result = self.world.step(dict(self.actions.items), self.teams)
+        if result.invalid and not self.metrics.invalid_actions:
+            self.get_logger().warning(
+                f"tick {result.tick - 1}: predators {list(result.invalid)} moved into an "
+                f"obstacle or off the grid (they stay); further ones are counted")
         self.metrics.record(result)
         stamp = self._stamp()
         self.captured = [e.evader_id for e in result.captures]
