@@ -25,7 +25,10 @@ sys.path.insert(0, str(ROOT / "tests" / "ros"))
 
 
 def multi_process(seed: int, predators: int) -> dict:
-    with tempfile.TemporaryDirectory() as tmp:
+    from domain_coordinator import domain_id
+
+    with tempfile.TemporaryDirectory() as tmp, domain_id() as did:
+        os.environ["ROS_DOMAIN_ID"] = str(did)
         out = Path(tmp) / "run"
         subprocess.run([str(ROOT / "scripts" / "run_pursuit.sh"), "--no-record", "--seed",
                         str(seed), "--predators", str(predators), "--out", str(out)],
@@ -35,25 +38,32 @@ def multi_process(seed: int, predators: int) -> dict:
 
 def in_process(seed: int, predators: int, executor_kind: str) -> dict:
     import rclpy
+    from domain_coordinator import domain_id
     from graph_helpers import build_graph
     from rclpy.context import Context
 
     from pursuit_bringup.run_config import RunConfig
     from pursuit_sim.ros_interface import make_executor
 
-    context = Context()
-    rclpy.init(context=context)
-    try:
-        config = RunConfig().with_world(seed=seed, n_predators=predators)
-        world, coordinator, robots = build_graph(context, config)
-        executor = make_executor(executor_kind, context)
-        for node in (world, coordinator, *robots):
-            executor.add_node(node)
-        while not world.finished:
-            executor.spin_once(timeout_sec=0.1)
-        return world.summary()
-    finally:
-        context.try_shutdown()
+    with domain_id() as did:  # a domain of its own: nothing of an earlier run is seen
+        os.environ["ROS_DOMAIN_ID"] = str(did)
+        context = Context()
+        rclpy.init(context=context)
+        nodes = []
+        try:
+            config = RunConfig().with_world(seed=seed, n_predators=predators)
+            world, coordinator, robots = build_graph(context, config)
+            nodes = [world, coordinator, *robots]
+            executor = make_executor(executor_kind, context)
+            for node in nodes:
+                executor.add_node(node)
+            while not world.finished:
+                executor.spin_once(timeout_sec=0.1)
+            return world.summary()
+        finally:
+            for node in nodes:
+                node.destroy_node()
+            context.try_shutdown()
 
 
 def headless(seed: int, predators: int) -> dict:

@@ -10,9 +10,7 @@ its confidence. The history persists in ``history_path`` across runs when set.
 from __future__ import annotations
 
 import sys
-from collections import Counter
 
-import rclpy
 from pursuit_msgs.msg import (
     AttributeArray,
     SightingArray,
@@ -20,20 +18,20 @@ from pursuit_msgs.msg import (
     TeamAssignmentArray,
     WorldState,
 )
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from std_msgs.msg import Header
 
 from pursuit_sim.protocol import Deadline, TickInbox
 from pursuit_sim.ros_interface import (
     PROTOCOL_QOS,
+    DropLog,
     ParameterError,
     Topics,
     declare_dataclass,
     declare_executor,
     declare_value,
     finite,
-    spin_until,
+    run_node,
 )
 
 from .attributes import PredatorAttributes, Team
@@ -71,7 +69,8 @@ class CoordinatorNode(Node):
         self.sightings: TickInbox[list[EvaderReport]] = TickInbox()
         self.attributes: TickInbox[list[PredatorAttributes]] = TickInbox()
         self.deadline = Deadline(self.input_timeout)
-        self.dropped: Counter = Counter()
+        self._drop = DropLog(self.get_logger())
+        self.dropped = self._drop.counts  # by reason, for summaries and tests
         self.finished = False
         t = self.topics
         self.teams_pub = None  # created once every input is discovered: robots wait for it
@@ -189,10 +188,6 @@ class CoordinatorNode(Node):
             self.get_logger().info(f"history saved to {self.history_path}")
         self.finished = True
 
-    def _drop(self, reason: str, what: str) -> None:
-        if self.dropped[reason] == 0:
-            self.get_logger().warning(f"dropped ({reason}): {what}; further ones are counted")
-        self.dropped[reason] += 1
 
 
 def team_message(team: Team) -> TeamAssignment:
@@ -203,24 +198,10 @@ def team_message(team: Team) -> TeamAssignment:
 
 
 def main(argv: list[str] | None = None) -> int:
-    rclpy.init(args=argv)
-    node = None
-    try:
-        node = CoordinatorNode()
-        spin_until(node, lambda: node.finished and node.exit_on_finish, node.executor_kind)
-        return 0
-    except ParameterError as error:
-        print(f"coordinator_node: {error}", file=sys.stderr)
-        return 2
-    except ValueError as error:
-        print(f"coordinator_node: invalid parameter: {error}", file=sys.stderr)
-        return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        return 0
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    def done(node: CoordinatorNode) -> bool:
+        return node.finished and node.exit_on_finish
+
+    return run_node("coordinator_node", CoordinatorNode, done, argv=argv)
 
 
 if __name__ == "__main__":

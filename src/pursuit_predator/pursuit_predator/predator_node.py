@@ -11,9 +11,7 @@ tick from the past or the future, are dropped and counted, never a crash.
 from __future__ import annotations
 
 import sys
-from collections import Counter
 
-import rclpy
 from nav_msgs.msg import OccupancyGrid
 from pursuit_msgs.msg import (
     AttributeArray,
@@ -25,7 +23,6 @@ from pursuit_msgs.msg import (
     TeamAssignmentArray,
     WorldState,
 )
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from std_msgs.msg import Header
 
@@ -35,13 +32,14 @@ from pursuit_sim.protocol import Deadline, TickInbox
 from pursuit_sim.ros_interface import (
     MAP_QOS,
     PROTOCOL_QOS,
+    DropLog,
     ParameterError,
     Topics,
     declare_dataclass,
     declare_executor,
     declare_value,
     from_cell,
-    spin_until,
+    run_node,
     to_cell,
 )
 from pursuit_sim.ros_world_messages import blocked_from_occupancy
@@ -96,7 +94,8 @@ class PredatorNode(Node):
         self.teams_inbox: TickInbox[dict[int, tuple[int, ...]]] = TickInbox()
         self.teams: dict[int, tuple[int, ...]] = {}
         self.deadline = Deadline(self.input_timeout)
-        self.dropped: Counter = Counter()
+        self._drop = DropLog(self.get_logger())
+        self.dropped = self._drop.counts  # by reason, for summaries and tests
         self.finished = False
         self._make_endpoints()
         self.create_timer(0.05, self._on_timer)
@@ -315,31 +314,13 @@ class PredatorNode(Node):
         if self.deadline.expired:
             self._try_act(timed_out=True)
 
-    def _drop(self, reason: str, what: str) -> None:
-        if self.dropped[reason] == 0:
-            self.get_logger().warning(f"dropped ({reason}): {what}; further ones are counted")
-        self.dropped[reason] += 1
 
 
 def main(argv: list[str] | None = None) -> int:
-    rclpy.init(args=argv)
-    node = None
-    try:
-        node = PredatorNode()
-        spin_until(node, lambda: node.finished and node.exit_on_finish, node.executor_kind)
-        return 0
-    except ParameterError as error:
-        print(f"predator_node: {error}", file=sys.stderr)
-        return 2
-    except ValueError as error:
-        print(f"predator_node: invalid parameter: {error}", file=sys.stderr)
-        return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        return 0
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    def done(node: PredatorNode) -> bool:
+        return node.finished and node.exit_on_finish
+
+    return run_node("predator_node", PredatorNode, done, argv=argv)
 
 
 if __name__ == "__main__":

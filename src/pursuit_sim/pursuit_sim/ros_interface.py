@@ -180,3 +180,52 @@ def spin_until(node, done, kind: str = "events", period: float = 0.1) -> None:
     finally:
         executor.remove_node(node)
         executor.shutdown()
+
+
+# -- node life ------------------------------------------------------------------------------
+class DropLog:
+    """Counts dropped messages by reason and logs the first of each kind only."""
+
+    def __init__(self, logger):
+        from collections import Counter
+
+        self.logger = logger
+        self.counts: Counter = Counter()
+
+    def __call__(self, reason: str, what: str) -> None:
+        if self.counts[reason] == 0:
+            self.logger.warning(f"dropped ({reason}): {what}; further ones are counted")
+        self.counts[reason] += 1
+
+
+def run_node(prog: str, make_node, done, linger: float = 0.0, argv=None) -> int:
+    """``main()`` of every node (after ros2/demos): init, spin until ``done(node)``, then
+    optionally keep spinning ``linger`` s (so late readers get the last messages), and
+    always clean up. A bad parameter is one line on stderr and exit status 2."""
+    import sys
+    import time
+
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+
+    rclpy.init(args=argv)
+    node = None
+    try:
+        node = make_node()
+        spin_until(node, lambda: done(node), node.executor_kind)
+        if linger > 0:
+            until = time.monotonic() + linger
+            spin_until(node, lambda: time.monotonic() >= until, node.executor_kind, 0.05)
+        return 0
+    except ParameterError as error:
+        print(f"{prog}: {error}", file=sys.stderr)
+        return 2
+    except ValueError as error:  # a core's validation: one line naming the parameter
+        print(f"{prog}: invalid parameter: {error}", file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        return 0
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()

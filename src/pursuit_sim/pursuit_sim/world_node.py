@@ -13,14 +13,11 @@ from __future__ import annotations
 import json
 import sys
 import time
-from collections import Counter
 from dataclasses import asdict
 
-import rclpy
 from nav_msgs.msg import OccupancyGrid
 from pursuit_msgs.msg import CaptureEvent, Observation, PredatorAction, TeamAssignmentArray
 from pursuit_msgs.msg import WorldState as WorldStateMsg
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
@@ -33,13 +30,14 @@ from .ros_interface import (
     MAP_QOS,
     MARKERS_QOS,
     PROTOCOL_QOS,
+    DropLog,
     ParameterError,
     Topics,
     declare_dataclass,
     declare_executor,
     declare_value,
     from_cell,
-    spin_until,
+    run_node,
 )
 from .ros_markers import tick_markers
 from .summary import episode_summary, write_summary
@@ -74,7 +72,8 @@ class WorldNode(Node):
         self.grid = self.world.grid
         self.missed = MissedTicks(self.offline_after)
         self.missed_actions = 0
-        self.dropped: Counter = Counter()
+        self._drop = DropLog(self.get_logger())
+        self.dropped = self._drop.counts  # by reason, for summaries and tests
         self.actions: TickInbox[int] = TickInbox()
         self.teams_inbox: TickInbox[dict[int, tuple[int, ...]]] = TickInbox(frozenset({0}))
         self.teams: dict[int, tuple[int, ...]] = {}
@@ -292,7 +291,7 @@ class WorldNode(Node):
 
     def summary(self) -> dict:
         offline = [i for i, up in enumerate(self.world.online) if not up]
-        dropped = Counter(self.dropped)
+        dropped = dict(self.dropped)
         start = self._first_tick_time or self._started
         wall = (self._end_time or self._now()) - start
         return episode_summary(self.metrics, self.run_config, runner="ros",
@@ -301,11 +300,6 @@ class WorldNode(Node):
                                wall_seconds=wall)
 
     # -- helpers -----------------------------------------------------------------------
-    def _drop(self, reason: str, what: str) -> None:
-        first = self.dropped[reason] == 0
-        self.dropped[reason] += 1
-        if first:
-            self.get_logger().warning(f"dropped ({reason}): {what}; further ones are counted")
 
     def _stamp(self):
         return self.get_clock().now().to_msg()
@@ -316,26 +310,7 @@ class WorldNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    rclpy.init(args=argv)
-    node = None
-    try:
-        node = WorldNode()
-        spin_until(node, lambda: node.finished, node.executor_kind)
-        linger_until = node._now() + 1.0  # let the recorder and robots take the last state
-        spin_until(node, lambda: node._now() >= linger_until, node.executor_kind, 0.05)
-        return 0
-    except ParameterError as error:
-        print(f"world_node: {error}", file=sys.stderr)
-        return 2
-    except ValueError as error:  # a core's validation: one line naming the parameter
-        print(f"world_node: invalid parameter: {error}", file=sys.stderr)
-        return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        return 0
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    return run_node("world_node", WorldNode, lambda node: node.finished, linger=1.0, argv=argv)
 
 
 if __name__ == "__main__":
