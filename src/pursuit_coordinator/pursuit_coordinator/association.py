@@ -42,7 +42,14 @@ from dataclasses import dataclass
 
 from .attributes import EvaderInfo, PairFeatures, PredatorAttributes, Team
 from .base import TeamFormer
-from .mining import Rule, classify, mine_rules, thresholds
+from .mining import (
+    Rule,
+    classify,
+    columns_for_teams,
+    mine_rules,
+    relevant_to_teams,
+    thresholds,
+)
 from .params import CoordinatorParams
 from .scoring import (
     HistoryView,
@@ -103,7 +110,9 @@ def mine_evader(
     set_aside: set[int] = set()
     passes: list[tuple[Rule, ...]] = []
     for pass_no in range(params.max_mining_passes):
-        rules = mine_rules([items[p] for p in rest], min_sup, min_conf, params.algorithm)
+        scope = params.uninteresting_scope
+        rules = mine_rules([items[p] for p in rest], min_sup, min_conf, params.algorithm,
+                           relevant_to_teams(scope), columns_for_teams(scope))
         passes.append(tuple(rules))
         interesting, uninteresting = classify(rules, params.uninteresting_scope)
         newly: set[int] = set()

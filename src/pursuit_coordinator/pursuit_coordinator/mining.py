@@ -8,7 +8,7 @@ spec makes C a parameter (default 0.5), which we follow.
 from __future__ import annotations
 
 import warnings
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -62,13 +62,15 @@ def thresholds(
     return evader_type / n_transactions, max(floor, c)
 
 
-def one_hot(transactions: Sequence[frozenset[str]]) -> pd.DataFrame:
-    """Boolean DataFrame, one row per transaction, one column per item a1..f2."""
+def one_hot(transactions: Sequence[frozenset[str]],
+            columns: Sequence[str] = ITEMS) -> pd.DataFrame:
+    """Boolean DataFrame, one row per transaction, one column per item (a1..f2, or the
+    given subset: an itemset's support does not depend on the columns left out)."""
     unknown = set().union(*transactions) - set(ITEMS) if transactions else set()
     if unknown:
         raise ValueError(f"unknown item(s) {sorted(unknown)}; items are {', '.join(ITEMS)}")
-    data = [[item in t for item in ITEMS] for t in transactions]
-    return pd.DataFrame(data, columns=list(ITEMS), dtype=bool)
+    data = [[item in t for item in columns] for t in transactions]
+    return pd.DataFrame(data, columns=list(columns), dtype=bool)
 
 
 def mine_rules(
@@ -76,9 +78,14 @@ def mine_rules(
     min_support: float,
     min_confidence: float,
     algorithm: str = "apriori",
+    relevant: Callable[[frozenset, frozenset], bool] | None = None,
+    columns: Sequence[str] = ITEMS,
 ) -> list[Rule]:
     """All rules with support >= min_support and confidence >= min_confidence.
 
+    ``relevant(antecedent, consequent)``, when given, keeps only the rules it accepts
+    (team building reads only interesting and uninteresting rules; mlxtend returns
+    thousands of others, and building and sorting them was most of a round's time).
     Sorted by confidence desc, support desc, then text, so that equal inputs give
     equal outputs whatever order mlxtend returns.
     """
@@ -86,7 +93,7 @@ def mine_rules(
         raise ValueError(f"unknown mining algorithm {algorithm!r}; use apriori or fpgrowth")
     if not transactions:
         return []
-    frame = one_hot(transactions)
+    frame = one_hot(transactions, columns)
     min_support = min(1.0, max(min_support - _SLACK, _SLACK))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", (DeprecationWarning, RuntimeWarning))
@@ -101,18 +108,48 @@ def mine_rules(
             return_metrics=["support", "confidence"],
         )
     rules = [
-        Rule(frozenset(a), frozenset(c), float(s), float(conf))
+        Rule(a, c, float(s), float(conf))
         for a, c, s, conf in zip(
             found["antecedents"], found["consequents"], found["support"], found["confidence"],
             strict=True,
         )
+        if relevant is None or relevant(a, c)
     ]
     return sort_rules(rules)
 
 
+def _order(rule: Rule) -> tuple:
+    """Confidence desc, support desc, then the text's order: items are two characters,
+    so comparing sorted item tuples orders exactly as comparing "a1^b2 => c3" strings,
+    without building them."""
+    return (-round(rule.confidence, 12), -round(rule.support, 12),
+            tuple(sorted(rule.antecedent, key=item_sort_key)),
+            tuple(sorted(rule.consequent, key=item_sort_key)))
+
+
 def sort_rules(rules: Iterable[Rule]) -> list[Rule]:
     """Deterministic order: confidence desc, support desc, text asc."""
-    return sorted(rules, key=lambda r: (-round(r.confidence, 12), -round(r.support, 12), r.text))
+    return sorted(rules, key=_order)
+
+
+def columns_for_teams(scope: str = "former") -> tuple[str, ...]:
+    """The items a relevant rule can hold: with scope "former" the k6 load items f1, f2
+    never appear in one (the paper's "reference attribute"), so mining leaves them out,
+    which halves the itemsets without changing any relevant rule."""
+    if scope == "any":
+        return tuple(ITEMS)
+    return tuple(i for i in ITEMS if i in FORMER_ITEMS or i in BACK_ITEMS)
+
+
+def relevant_to_teams(scope: str = "former") -> Callable[[frozenset, frozenset], bool]:
+    """The rules team building reads: interesting or uninteresting ones (``scope``)."""
+    def relevant(antecedent: frozenset, consequent: frozenset) -> bool:
+        if antecedent <= FORMER_ITEMS and consequent <= GOOD_CONSEQUENT:
+            return True
+        if not consequent & BAD_CONSEQUENT:
+            return False
+        return scope == "any" or (antecedent <= FORMER_ITEMS and consequent <= BACK_ITEMS)
+    return relevant
 
 
 def is_interesting(rule: Rule) -> bool:
