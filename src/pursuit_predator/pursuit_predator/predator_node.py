@@ -40,6 +40,7 @@ from pursuit_sim.ros_interface import (
     declare_value,
     from_cell,
     run_node,
+    teams_from_message,
     to_cell,
 )
 from pursuit_sim.ros_world_messages import blocked_from_occupancy
@@ -222,14 +223,10 @@ class PredatorNode(Node):
         return out
 
     def _on_teams(self, message: TeamAssignmentArray) -> None:
-        teams = {}
-        for team in message.teams:
-            members = tuple(int(m) for m in team.members)
-            if not 0 <= team.evader_id < max(self.n_evaders, 1) or any(
-                    not 0 <= m < self.n_predators for m in members):
-                self._drop("invalid", f"team for evader {team.evader_id}")
-                return
-            teams[int(team.evader_id)] = members
+        teams = teams_from_message(message, self.n_predators, max(self.n_evaders, 1))
+        if isinstance(teams, str):
+            self._drop("invalid", teams)
+            return
         reason = self.teams_inbox.offer(message.tick, COORDINATOR, teams, lambda s: True)
         if reason:
             self._drop(reason, f"teams for tick {message.tick}")

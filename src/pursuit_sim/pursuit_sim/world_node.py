@@ -38,6 +38,7 @@ from .ros_interface import (
     declare_value,
     from_cell,
     run_node,
+    teams_from_message,
 )
 from .ros_markers import tick_markers
 from .summary import episode_summary, write_summary
@@ -215,15 +216,10 @@ class WorldNode(Node):
         self._maybe_step()
 
     def _on_teams(self, message: TeamAssignmentArray) -> None:
-        n = self.config.n_predators
-        teams = {}
-        for team in message.teams:
-            members = tuple(int(m) for m in team.members)
-            if not 0 <= team.evader_id < self.config.n_evaders or any(
-                    not 0 <= m < n for m in members) or len(set(members)) != len(members):
-                self._drop("invalid", f"team for evader {team.evader_id} with members {members}")
-                return
-            teams[int(team.evader_id)] = members
+        teams = teams_from_message(message, self.config.n_predators, self.config.n_evaders)
+        if isinstance(teams, str):
+            self._drop("invalid", teams)
+            return
         reason = self.teams_inbox.offer(message.tick, COORDINATOR, teams, lambda s: True)
         if reason:
             self._drop(reason, f"teams for tick {message.tick}")
