@@ -16,19 +16,19 @@ services:
     command: ros2 run pursuit_sim world_node --ros-args -r __ns:=/pursuit -p n_predators:=4 -p seed:=0
   coordinator:
     <<: *node
-    command: ros2 run pursuit_coordinator coordinator_node --ros-args -r __ns:=/pursuit -p seed:=0
+    command: ros2 run pursuit_coordinator coordinator_node --ros-args -r __ns:=/pursuit -p seed:=0 -p n_predators:=4
   predator_0:
     <<: *node
-    command: ros2 run pursuit_predator predator_node --ros-args -r __ns:=/pursuit/predator_0 -p id:=0
+    command: ros2 run pursuit_predator predator_node --ros-args -r __ns:=/pursuit/predator_0 -p id:=0 -p n_predators:=4
   predator_1:
     <<: *node
-    command: ros2 run pursuit_predator predator_node --ros-args -r __ns:=/pursuit/predator_1 -p id:=1
+    command: ros2 run pursuit_predator predator_node --ros-args -r __ns:=/pursuit/predator_1 -p id:=1 -p n_predators:=4
   predator_2:
     <<: *node
-    command: ros2 run pursuit_predator predator_node --ros-args -r __ns:=/pursuit/predator_2 -p id:=2
+    command: ros2 run pursuit_predator predator_node --ros-args -r __ns:=/pursuit/predator_2 -p id:=2 -p n_predators:=4
   predator_3:
     <<: *node
-    command: ros2 run pursuit_predator predator_node --ros-args -r __ns:=/pursuit/predator_3 -p id:=3
+    command: ros2 run pursuit_predator predator_node --ros-args -r __ns:=/pursuit/predator_3 -p id:=3 -p n_predators:=4
   recorder:
     <<: *node
     volumes: ["../runs:/runs"]
