@@ -77,24 +77,22 @@ def test_robot_senses_acts_and_drops_bad_messages(ros_context, executor):
         assert spin_until(executor, lambda: feeder.attributes and len(feeder.broadcasts) >= 1)
         assert [s.evader_id for s in feeder.broadcasts[0].sightings] == [0]
         assert [a.evader_id for a in feeder.attributes[0].attributes] == [0]
-        bad = [SightingArray(tick=0, predator_id=7),                      # unknown robot
-               SightingArray(tick=9, predator_id=1),                      # future
-               SightingArray(tick=0, predator_id=1, sightings=[          # unknown evader
-                   Sighting(evader_id=5, evader_type=2, cell=evader, tick=0)])]
-        for message in bad:
-            feeder.sightings.publish(message)
-        feeder.sightings.publish(SightingArray(tick=0, predator_id=1))
-        feeder.teams.publish(TeamAssignmentArray(tick=0, teams=[
+        relayed = [SightingArray(tick=0, predator_id=7),                  # unknown robot
+                   SightingArray(tick=9, predator_id=1),                  # future
+                   SightingArray(tick=0, predator_id=1, sightings=[      # unknown evader
+                       Sighting(evader_id=5, evader_type=2, cell=evader, tick=0)]),
+                   SightingArray(tick=0, predator_id=1)]                  # the good one
+        feeder.teams.publish(TeamAssignmentArray(tick=0, sightings=relayed, teams=[
             TeamAssignment(evader_id=0, evader_type=2, members=[0, 1])]))
         assert spin_until(executor, lambda: feeder.actions, 10.0)
         action = feeder.actions[0]
         assert action.tick == 0 and action.team_evader_id == 0 and action.has_target
         assert action.action == PredatorAction.EAST  # towards the evader at (4, 2)
         assert robot.dropped == {"unknown_sender": 1, "future": 1, "invalid": 1}
-        feeder.sightings.publish(SightingArray(tick=0, predator_id=1))  # stale once acted
         feeder.tick(1, Cell(x=3, y=2), other, Cell(x=5, y=2))
-        assert spin_until(executor, lambda: robot.sensed_tick == 1 and (
-            robot.dropped["stale"] + robot.dropped["duplicate"]) == 1, 10.0)
+        assert spin_until(executor, lambda: robot.sensed_tick == 1, 10.0)
+        feeder.teams.publish(TeamAssignmentArray(tick=0, sightings=relayed[-1:]))  # stale
+        assert spin_until(executor, lambda: robot.dropped["stale"] == 2, 10.0)
     finally:
         robot.destroy_node()
         feeder.destroy_node()

@@ -66,7 +66,7 @@ class CoordinatorNode(Node):
         self.tick: int | None = None
         self.published_tick: int | None = None
         self.online: list[int] = []
-        self.sightings: TickInbox[list[EvaderReport]] = TickInbox()
+        self.sightings: TickInbox[tuple[list[EvaderReport], SightingArray]] = TickInbox()
         self.attributes: TickInbox[list[PredatorAttributes]] = TickInbox()
         self.deadline = Deadline(self.input_timeout)
         self._drop = DropLog(self.get_logger())
@@ -117,7 +117,8 @@ class CoordinatorNode(Node):
                 return
             reports.append(EvaderReport(message.predator_id, s.evader_id, s.evader_type,
                                         (s.cell.x, s.cell.y), s.tick))
-        self._offer(self.sightings, message.tick, message.predator_id, reports, "sightings")
+        self._offer(self.sightings, message.tick, message.predator_id, (reports, message),
+                    "sightings")
 
     def _on_attributes(self, message: AttributeArray) -> None:
         rows = []
@@ -148,7 +149,8 @@ class CoordinatorNode(Node):
             missing = sorted(self.sightings.missing | self.attributes.missing)
             self.get_logger().warning(f"tick {tick}: no input from predators {missing} within "
                                       f"{self.input_timeout:g} s; forming teams without them")
-        for _, reports in self.sightings.in_order():
+        received = [item for _, item in self.sightings.in_order()]
+        for reports, _ in received:
             self.registry.merge(reports)
         attributes = {(a.predator_id, a.evader_id): a
                       for _, rows in self.attributes.in_order() for a in rows}
@@ -158,7 +160,8 @@ class CoordinatorNode(Node):
                                                    PROTOCOL_QOS)
         self.teams_pub.publish(TeamAssignmentArray(
             header=Header(stamp=self.get_clock().now().to_msg(), frame_id="map"),
-            tick=tick, teams=[team_message(t) for t in teams]))
+            tick=tick, teams=[team_message(t) for t in teams],
+            sightings=[message for _, message in received]))
         self.published_tick = tick
 
     def _announce_if_ready(self) -> None:

@@ -2,3 +2,6 @@
 std_msgs/Header header
 uint32 tick
 TeamAssignment[] teams
+SightingArray[] sightings  # every online robot's sightings of this tick, relayed as the
+                           # coordinator received them (sender order), so a robot reads
+                           # one message instead of one per robot

@@ -2,7 +2,9 @@
 
 Its side of the protocol (architecture.md): on state(t) and its observation(t) it
 senses and publishes sightings(t) and attributes(t); once it has teams(t) and every
-online robot's sightings(t) (or at ``input_timeout``) it decides and publishes
+online robot's sightings(t) (relayed by the coordinator inside teams(t), or read from
+the shared topic when running without one; or at ``input_timeout``) it decides and
+publishes
 action(t). It runs in its own namespace (``/pursuit/predator_<id>``); broadcasts go to
 the shared topics under the prefix. Messages naming an unknown robot or evader, or a
 tick from the past or the future, are dropped and counted, never a crash.
@@ -110,7 +112,9 @@ class PredatorNode(Node):
         self.create_subscription(WorldState, t.world_state, self._on_state, PROTOCOL_QOS)
         self.create_subscription(Observation, t.observation(i), self._on_observation,
                                  PROTOCOL_QOS)
-        self.create_subscription(SightingArray, t.sightings, self._on_sightings, PROTOCOL_QOS)
+        if not self.expect_coordinator:  # else the coordinator relays them with the teams
+            self.create_subscription(SightingArray, t.sightings, self._on_sightings,
+                                     PROTOCOL_QOS)
         self.create_subscription(TeamAssignmentArray, t.teams, self._on_teams, PROTOCOL_QOS)
 
     # -- inputs ------------------------------------------------------------------------
@@ -132,8 +136,10 @@ class PredatorNode(Node):
     def _announce_if_ready(self) -> None:
         """Create the action publisher once this robot sees every input it waits for.
 
-        Its inputs: the world's state and its observation, the coordinator's teams, and
-        every robot's sightings (``n_predators`` publishers). DDS discovery is each
+        Its inputs: the world's state and its observation, the coordinator's teams
+        (which relay every robot's sightings; without a coordinator, the ``n_predators``
+        sightings publishers themselves), and its own sightings must reach their
+        readers. DDS discovery is each
         participant's own view and takes a while on a loaded machine, and the world
         starts tick 0 only when every robot's action publisher exists; so announcing
         late, not early, is what keeps the first tick from timing out.
@@ -141,10 +147,11 @@ class PredatorNode(Node):
         if self.action_pub is not None or self.brain is None:
             return
         t = self.topics
-        readers = self.expected_predators + (1 if self.expect_coordinator else 0)
+        direct = not self.expect_coordinator
+        readers = self.expected_predators if direct else 1  # every robot, or the relay
         if (self.count_publishers(t.world_state) < 1
                 or self.count_publishers(t.observation(self.predator_id)) < 1
-                or self.count_publishers(t.sightings) < self.expected_predators
+                or (direct and self.count_publishers(t.sightings) < self.expected_predators)
                 or self.sightings_pub.get_subscription_count() < readers
                 or (self.expect_coordinator and (
                     self.count_publishers(t.teams) < 1
@@ -227,6 +234,9 @@ class PredatorNode(Node):
         if isinstance(teams, str):
             self._drop("invalid", teams)
             return
+        for relayed in message.sightings:
+            if relayed.predator_id != self.predator_id:  # ours went in when we sensed
+                self._on_sightings(relayed)
         reason = self.teams_inbox.offer(message.tick, COORDINATOR, teams, lambda s: True)
         if reason:
             self._drop(reason, f"teams for tick {message.tick}")
@@ -254,6 +264,8 @@ class PredatorNode(Node):
         self.sensed_tick = tick
         self.online = [p.id for p in state.predators if p.online]
         self.sightings.open(tick, self.online)
+        if self.expect_coordinator:  # relayed mode: our own sightings do not come back
+            self.sightings.offer(tick, self.predator_id, own, lambda s: True)
         self.teams_inbox.open(tick, {COORDINATOR} if self.expect_coordinator else set())
         header = self._header()
         self.sightings_pub.publish(SightingArray(
