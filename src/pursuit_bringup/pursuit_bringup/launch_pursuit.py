@@ -74,7 +74,10 @@ def _commands(root: Path, config: RunConfig, folder: Path, params: Path,
     for i in range(config.world.n_predators):
         out.append((f"predator_{i}", [str(scripts / "predator.sh"), *common,
                                       "-r", f"__ns:={PREFIX}/predator_{i}", "-p", f"id:={i}"]))
-    out.append(("world", [str(scripts / "world.sh"), *common, "-r", f"__ns:={PREFIX}"]))
+    world = [str(scripts / "world.sh"), *common, "-r", f"__ns:={PREFIX}"]
+    if record:  # a short episode must not end before the recorder listens to every topic
+        world += ["-p", "wait_for_recorder:=true"]
+    out.append(("world", world))
     return out
 
 

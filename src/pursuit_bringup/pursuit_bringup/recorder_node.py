@@ -53,7 +53,7 @@ RELIABLE = QoSProfile(depth=DEPTH, history=HistoryPolicy.KEEP_LAST,
                       durability=DurabilityPolicy.VOLATILE)
 # The topic contract (architecture.md): subscribed before anyone publishes. Protocol
 # topics ask for the most a publisher may offer (LATCHED); ``discover`` steps down to
-# RELIABLE if their publishers are volatile. Markers never need history.
+# RELIABLE if their publishers are volatile.
 CONTRACT = {
     "map": ("nav_msgs/msg/OccupancyGrid", LATCHED),
     "world_state": ("pursuit_msgs/msg/WorldState", LATCHED),
@@ -61,7 +61,7 @@ CONTRACT = {
     "captures": ("pursuit_msgs/msg/CaptureEvent", LATCHED),
     "sightings": ("pursuit_msgs/msg/SightingArray", LATCHED),
     "attributes": ("pursuit_msgs/msg/AttributeArray", LATCHED),
-    "markers": ("visualization_msgs/msg/MarkerArray", RELIABLE),
+    "markers": ("visualization_msgs/msg/MarkerArray", LATCHED),
 }
 UNKNOWN_HASH = re.compile(r"(RIHS01_)?0*")  # a publisher that did not say
 DESCRIPTIONS = {

@@ -28,9 +28,11 @@ MAP_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
 PROTOCOL_QOS = QoSProfile(depth=50, history=HistoryPolicy.KEEP_LAST,
                           reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
-MARKERS_QOS = QoSProfile(depth=5, history=HistoryPolicy.KEEP_LAST,
+# The latest markers are latched too: a viewer (or the recorder) that joins late gets
+# the current picture at once, not after the next redraw.
+MARKERS_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
                          reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.VOLATILE)
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 class Topics:

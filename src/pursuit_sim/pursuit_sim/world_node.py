@@ -60,6 +60,8 @@ class WorldNode(Node):
         self.start_grace = declare_value(self, "start_grace", 0.5, "s after discovery")
         self.offline_after = declare_value(self, "offline_after", 3, "missed ticks")
         self.expect_coordinator = declare_value(self, "expect_coordinator", True, "")
+        self.wait_for_recorder = declare_value(self, "wait_for_recorder", False,
+                                               "start only once the recorder listens")
         self.summary_path = declare_value(self, "summary_path", "", "summary.json path")
         self.run_config = self._run_config(declare_value(self, "run_config", "", "JSON"))
         self.tick_period = declare_value(self, "tick_period", 0.0, "min s per tick")
@@ -139,11 +141,29 @@ class WorldNode(Node):
                 return False
             if self.obs_pubs[i].get_subscription_count() < 1:
                 return False
+        if self.wait_for_recorder and not self._recorder_ready():
+            return False
         if not self.expect_coordinator:
             return True
         readers = self.config.n_predators + 1  # every robot and the coordinator
         return self.count_publishers(t.teams) >= 1 and \
             self.state_pub.get_subscription_count() >= readers
+
+    def _recorder_ready(self) -> bool:
+        """The recorder subscribes to every topic of the run (per-robot ones as they
+        appear); a short episode could end before it has, so the world waits."""
+        t = self.topics
+        wanted = {t.map, t.world_state, t.captures, t.markers, t.sightings}
+        wanted |= {t.action(i) for i in range(self.config.n_predators)}
+        wanted |= {t.observation(i) for i in range(self.config.n_predators)}
+        if self.expect_coordinator:
+            wanted |= {t.teams, t.attributes}
+        try:
+            listened = self.get_subscriber_names_and_types_by_node(
+                "recorder", t.prefix or "/")
+        except Exception:  # the recorder is not in the graph (yet)
+            return False
+        return wanted <= {name for name, _ in listened}
 
     def _wait_for_graph(self) -> None:
         now = self._now()
