@@ -47,7 +47,7 @@ def test_run_pursuit_records_a_bag_and_matches_headless(tmp_path):
     states = [m for _, m in topics["/pursuit/world_state"]]
     assert len([s for s in states if not s.finished]) == summary["ticks"]
     assert states[-1].finished
-    assert (out.parent / "latest").exists() or (ROOT / "runs" / "latest").exists()
+    assert not (out.parent / "latest").exists()  # --out leaves runs/latest alone
 
 
 def test_ctrl_c_stops_every_process_and_closes_the_bag(tmp_path):

@@ -125,7 +125,10 @@ def run(argv: list[str] | None = None) -> int:
         group.stop_all()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-    return _finish(folder, status, summary_path, group, record=not args.no_record)
+    status = _finish(folder, status, summary_path, group, record=not args.no_record)
+    if args.out is None:  # runs/latest follows the default run folders only
+        _link_latest(folder)
+    return status
 
 
 def _watch(group: ProcessGroup, world, progress, timeout: float) -> int:
@@ -174,7 +177,6 @@ def _finish(folder: Path, status: int, summary_path: Path, group: ProcessGroup,
         print(f"run_pursuit: {summary['ticks']} ticks, {summary['n_captures']} captures, "
               f"capture_time {summary['capture_time']}, total reward "
               f"{summary['total_reward']:g}; {summary_path}")
-    _link_latest(folder)
     return status
 
 
