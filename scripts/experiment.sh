@@ -4,15 +4,12 @@
 # Options: scripts/experiment.sh run --help
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-if [ ! -f "$root/env.sh" ]; then
-  echo "experiment.sh: no env.sh; run scripts/setup.sh first" >&2
-  exit 1
-fi
-# shellcheck disable=SC1091
-. "$root/env.sh"
+# shellcheck source=lib/load_env.sh
+. "$root/scripts/lib/load_env.sh"
+pursuit_load_env "$root" experiment.sh
 command=${1:-}
 case "$command" in
-  run) shift; exec python -m pursuit_bringup.headless "$@" ;;
+  run) shift; exec python3 -m pursuit_bringup.headless "$@" ;;
   ""|-h|--help) sed -n '2,4p' "$0"; exit 0 ;;
   *) echo "experiment.sh: unknown command '$command' (allowed: run)" >&2; exit 2 ;;
 esac

@@ -4,10 +4,7 @@
 # logs/) and runs/latest. Options: scripts/run_pursuit.sh --help
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-if [ ! -f "$root/env.sh" ]; then
-  echo "run_pursuit.sh: no env.sh; run scripts/setup.sh (or make run) first" >&2
-  exit 1
-fi
-# shellcheck disable=SC1091
-. "$root/env.sh"
-exec python -m pursuit_bringup.launch_pursuit "$@"
+# shellcheck source=lib/load_env.sh
+. "$root/scripts/lib/load_env.sh"
+pursuit_load_env "$root" run_pursuit.sh
+exec python3 -m pursuit_bringup.launch_pursuit "$@"

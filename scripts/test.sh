@@ -5,14 +5,11 @@
 # must not pass.
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-if [ ! -f "$root/env.sh" ]; then
-  echo "test.sh: no env.sh; run scripts/setup.sh (or make test) first" >&2
-  exit 1
-fi
-# shellcheck disable=SC1091
-. "$root/env.sh"
+# shellcheck source=lib/load_env.sh
+. "$root/scripts/lib/load_env.sh"
+pursuit_load_env "$root" test.sh
 cd "$root"
-python -m pytest "$@"
+python3 -m pytest "$@"
 status=$?
 if [ "$status" -eq 5 ]; then
   echo "test.sh: pytest collected no tests" >&2

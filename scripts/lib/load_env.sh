@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Sourced by the scripts: the stack's environment. With env.sh (scripts/setup.sh, ROS 2
+# from wheels) that file; on a real ROS 2 install, the shell the user sourced
+# (/opt/ros/jazzy/setup.bash and install/setup.bash). Otherwise one line saying what to do.
+pursuit_load_env() {
+  local root=$1 me=$2
+  if [ -f "$root/env.sh" ]; then
+    # shellcheck disable=SC1091
+    . "$root/env.sh"
+  elif [ -n "${ROS_DISTRO:-}" ] && python3 -c 'import pursuit_sim' 2>/dev/null; then
+    export PURSUIT_ROOT="$root"
+  else
+    echo "$me: no env.sh; run scripts/setup.sh (or make run), or source ROS 2 and this workspace's install/setup.bash" >&2
+    exit 1
+  fi
+}
