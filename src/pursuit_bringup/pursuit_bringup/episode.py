@@ -1,6 +1,6 @@
 """The headless runner: one episode through the same cores as the ROS graph, in one process.
 
-Each tick follows the lockstep protocol of architecture.md step by step, with the same
+Each tick follows the lockstep protocol (README, "The ROS graph") step by step, with the same
 calls in the same order as the nodes make them, so a seeded headless run gives exactly
 the trajectory of the same run over ROS:
 

@@ -37,6 +37,10 @@ def _progress(stream):
 
 def main(argv: list[str] | None = None) -> int:
     args, config = parse_run_args("experiment.sh run", argv, _extra_options)
+    if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
+        print(f"experiment.sh run: --out: {args.out} exists and is not a directory",
+              file=sys.stderr)
+        return 2
     episode = HeadlessEpisode(config)
     summary = episode.run(_progress(sys.stderr))
     if sys.stderr.isatty():

@@ -10,6 +10,7 @@ and ``logs/``; ``runs/latest`` points at it.
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import signal
@@ -30,14 +31,26 @@ PREFIX = "/pursuit"
 def _extra_options(parser) -> None:
     parser.add_argument("--out", default=None,
                         help="run folder (default runs/<timestamp> under the repo)")
-    parser.add_argument("--timeout", type=float, default=None,
+    parser.add_argument("--timeout", type=_seconds, default=None,
                         help="wall-clock limit in s (default: 60 + 0.2 s per tick)")
     parser.add_argument("--no-record", action="store_true", help="skip the rosbag2 bag")
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not 0 < value < float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a number of seconds > 0, got {text!r}")
+    return value
 
 
 def _run_folder(root: Path, out: str | None) -> Path:
     if out:
         folder = Path(out).resolve()
+        if folder.exists() and not folder.is_dir():
+            raise SystemExit(f"run_pursuit: --out: {folder} exists and is not a directory")
         if folder.exists() and any(folder.iterdir()):
             raise SystemExit(f"run_pursuit: --out: {folder} exists and is not empty")
     else:
@@ -121,6 +134,8 @@ def run(argv: list[str] | None = None) -> int:
         print(f"\nrun_pursuit: interrupted ({why}); stopping every process", file=sys.stderr)
         status = 130
     finally:
+        for sig in previous:  # a second Ctrl-C must not cut the shutdown short
+            signal.signal(sig, signal.SIG_IGN)
         progress.close()
         group.stop_all()
         for sig, handler in previous.items():

@@ -51,7 +51,7 @@ LATCHED = QoSProfile(depth=DEPTH, history=HistoryPolicy.KEEP_LAST,
 RELIABLE = QoSProfile(depth=DEPTH, history=HistoryPolicy.KEEP_LAST,
                       reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
-# The topic contract (architecture.md): subscribed before anyone publishes. Protocol
+# The topic contract (README, "The ROS graph"): subscribed before anyone publishes. Protocol
 # topics ask for the most a publisher may offer (LATCHED); ``discover`` steps down to
 # RELIABLE if their publishers are volatile.
 CONTRACT = {

@@ -1,6 +1,6 @@
 """The coordinator node: team formation on the lockstep tick protocol.
 
-Its side of the protocol (architecture.md): on state(t) it learns the online robots and
+Its side of the protocol (README, "The ROS graph"): on state(t) it learns the online robots and
 the captures of the previous tick; once it has every online robot's sightings(t) and
 attributes(t) (or at ``input_timeout``) it merges the sightings, forms the teams with
 the chosen strategy and publishes teams(t) with the strategy, the rule, its support and
@@ -112,7 +112,7 @@ class CoordinatorNode(Node):
     def _on_sightings(self, message: SightingArray) -> None:
         reports = []
         for s in message.sightings:
-            if not 0 <= s.evader_id < max(self.n_evaders, 1) or s.evader_type not in (1, 2, 3, 4):
+            if not self._known_evader(s.evader_id) or s.evader_type not in (1, 2, 3, 4):
                 self._drop("invalid", f"sighting of evader {s.evader_id}")
                 return
             reports.append(EvaderReport(message.predator_id, s.evader_id, s.evader_type,
@@ -123,7 +123,7 @@ class CoordinatorNode(Node):
     def _on_attributes(self, message: AttributeArray) -> None:
         rows = []
         for a in message.attributes:
-            if not 0 <= a.evader_id < max(self.n_evaders, 1) or not finite(
+            if not self._known_evader(a.evader_id) or not finite(
                     a.force, a.cab, a.eligibility, a.cost):
                 self._drop("invalid", f"attributes for evader {a.evader_id}")
                 return
@@ -131,8 +131,13 @@ class CoordinatorNode(Node):
                                            a.eligibility, a.path_length, a.cost, a.busy))
         self._offer(self.attributes, message.tick, message.predator_id, rows, "attributes")
 
+    def _known_evader(self, evader_id: int) -> bool:
+        """Before the first world state the evader count is unknown: any id passes
+        (a robot's tick-0 report can arrive first; the state then settles it)."""
+        return evader_id >= 0 and (self.n_evaders == 0 or evader_id < self.n_evaders)
+
     def _offer(self, inbox: TickInbox, tick: int, sender: int, item, what: str) -> None:
-        reason = inbox.offer(tick, sender, item, lambda s: 0 <= s < max(self.n_predators, 1))
+        reason = inbox.offer(tick, sender, item, lambda s: 0 <= s < self.expected_predators)
         if reason:
             self._drop(reason, f"{what} for tick {tick} from predator {sender}")
         self._try_form()

@@ -1,6 +1,6 @@
 """The brain of one predator: what the predator node and a headless runner both drive.
 
-Per tick, in the order of the lockstep protocol (architecture.md):
+Per tick, in the order of the lockstep protocol (README, "The ROS graph"):
 
 1. ``observe(tick, predator_cells, visible_evaders)``: the public poses update the
    searching expectation; the robot's own sightings are stored and returned to send;

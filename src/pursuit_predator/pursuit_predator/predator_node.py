@@ -1,6 +1,6 @@
 """The predator node: one robot's ``PredatorBrain`` on the lockstep tick protocol.
 
-Its side of the protocol (architecture.md): on state(t) and its observation(t) it
+Its side of the protocol (README, "The ROS graph"): on state(t) and its observation(t) it
 senses and publishes sightings(t) and attributes(t); once it has teams(t) and every
 online robot's sightings(t) (relayed by the coordinator inside teams(t), or read from
 the shared topic when running without one; or at ``input_timeout``) it decides and
@@ -80,7 +80,9 @@ class PredatorNode(Node):
         if self.expected_predators < 1:
             raise ParameterError(f"parameter n_predators must be >= 1, got "
                                  f"{self.expected_predators}")
-        self.input_timeout = declare_value(self, "input_timeout", 2.0, "s")
+        # Longer than the coordinator's (2 s), shorter than the world's (5 s): when a
+        # robot is missing, the coordinator gives up first and still relays the rest.
+        self.input_timeout = declare_value(self, "input_timeout", 3.0, "s")
         self.expect_coordinator = declare_value(self, "expect_coordinator", True, "")
         self.exit_on_finish = declare_value(self, "exit_on_finish", True, "")
         if not self.input_timeout > 0:
@@ -210,7 +212,7 @@ class PredatorNode(Node):
         if sightings is None:
             return
         reason = self.sightings.offer(message.tick, message.predator_id, sightings,
-                                      lambda s: 0 <= s < self.n_predators)
+                                      lambda s: 0 <= s < self.expected_predators)
         if reason:
             self._drop(reason, f"sightings for tick {message.tick} from {message.predator_id}")
         self._try_act()

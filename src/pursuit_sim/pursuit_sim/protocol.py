@@ -1,6 +1,6 @@
 """The lockstep tick protocol, ROS-free: who waits for what, and what is dropped.
 
-Every node of the graph follows the world's tick (architecture.md, "Tick protocol"):
+Every node of the graph follows the world's tick (README, "The ROS graph"):
 the world publishes state(t); predators answer with sightings(t) and attributes(t); the
 coordinator answers with teams(t); predators answer with action(t); the world steps.
 Each node collects, per tick, one message from each sender it waits for. A

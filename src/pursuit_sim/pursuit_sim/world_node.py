@@ -1,6 +1,6 @@
 """The world node: runs the ROS-free ``World`` in lockstep with the robots.
 
-Its side of the tick protocol (architecture.md): publish state(t) and each robot's
+Its side of the tick protocol (README, "The ROS graph"): publish state(t) and each robot's
 observation(t); wait for every online robot's action(t) and the coordinator's teams(t),
 each wait bounded by ``action_timeout``; a missing action means stay, and a robot that
 misses ``offline_after`` ticks in a row is marked offline. Then step the world, publish
@@ -55,7 +55,7 @@ class WorldNode(Node):
         self.config = WorldConfig(**declare_dataclass(self, WorldConfig)).validate()
         self.topics = Topics(declare_value(self, "prefix", "/pursuit", "topic prefix"))
         self.executor_kind = declare_executor(self)
-        self.action_timeout = self._positive("action_timeout", 2.0)
+        self.action_timeout = self._positive("action_timeout", 5.0)
         self.startup_timeout = self._positive("startup_timeout", 60.0)
         self.start_grace = declare_value(self, "start_grace", 0.5, "s after discovery")
         self.offline_after = declare_value(self, "offline_after", 3, "missed ticks")
@@ -179,7 +179,6 @@ class WorldNode(Node):
             self._ready_since = now
         elif now - self._ready_since >= self.start_grace:
             self.get_logger().info("every robot discovered; tick 0")
-            self._first_tick_time = self._now()
             self._begin_tick()
 
     # -- the tick ----------------------------------------------------------------------
@@ -197,6 +196,8 @@ class WorldNode(Node):
             self.obs_pubs[i].publish(wm.observation(tick, i, seen, width, stamp, self.frame_id))
         self._publish_markers(stamp)
         self.phase = "acting"
+        if self._first_tick_time is None:
+            self._first_tick_time = self._now()
         self.deadline.start()
         self._last_tick_time = self._now()
 
