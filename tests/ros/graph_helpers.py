@@ -45,14 +45,16 @@ def predator_parameters(config: RunConfig, predator_id: int, **extra) -> list[Pa
                     "l1": w.l1, "l2": w.l2, "l3": w.l3, "l4": w.l4, **extra})
 
 
-def build_graph(context, config: RunConfig, prefix: str = "/pursuit", **timeouts):
+def build_graph(context, config: RunConfig, prefix: str = "/pursuit", timeouts=None):
     """(world, coordinator, robots): every node of one pursuit, not yet spinning."""
     common = {"prefix": prefix}
+    timeouts = timeouts or {}
     world = WorldNode(context=context, parameter_overrides=world_parameters(
         config, **common, **timeouts.get("world", {})), namespace=prefix)
     coordinator = CoordinatorNode(context=context, parameter_overrides=coordinator_parameters(
-        config, **common), namespace=prefix)
+        config, **common, **timeouts.get("coordinator", {})), namespace=prefix)
     robots = [PredatorNode(context=context, namespace=f"{prefix}/predator_{i}",
-                           parameter_overrides=predator_parameters(config, i, **common))
+                           parameter_overrides=predator_parameters(
+                               config, i, **common, **timeouts.get("predator", {})))
               for i in range(config.world.n_predators)]
     return world, coordinator, robots

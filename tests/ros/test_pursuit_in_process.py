@@ -52,3 +52,28 @@ def test_paper_setting_captures_every_type_and_equals_headless(ros_context, exec
     assert sorted(c["type"] for c in ros["captures"]) == [1, 2, 3, 4]
     assert all(c["assigned"] for c in ros["captures"])
     assert comparable(ros) == comparable(run_headless(config))
+
+
+def test_a_robot_that_dies_goes_offline_and_the_others_go_on(ros_context, executor):
+    """Robot 2 is destroyed mid-run: it alone misses ticks and goes offline; the
+    coordinator and the other robots keep answering, so nobody else is marked offline."""
+    config = RunConfig().with_world(width=16, height=12, n_predators=4, n_evaders=2,
+                                    evader_types=(4, 4), max_ticks=40, seed=3)
+    world, coordinator, robots = build_graph(ros_context, config, timeouts={
+        "world": {"action_timeout": 1.0}, "coordinator": {"input_timeout": 0.3},
+        "predator": {"input_timeout": 0.6}})
+    nodes = [world, coordinator, *robots]
+    for node in nodes:
+        executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: world.world.tick >= 5, timeout=60.0)
+        executor.remove_node(robots[2])
+        robots[2].destroy_node()
+        assert spin_until(executor, lambda: world.finished, timeout=120.0)
+        summary = world.summary()
+    finally:
+        for node in nodes:
+            if node is not robots[2]:
+                node.destroy_node()
+    assert summary["offline_predators"] == [2]
+    assert summary["ticks"] >= 5 + 3  # it went on past the three missed ticks
