@@ -39,7 +39,7 @@ def multi_process(seed: int, predators: int) -> dict:
 def in_process(seed: int, predators: int, executor_kind: str) -> dict:
     import rclpy
     from domain_coordinator import domain_id
-    from graph_helpers import build_graph
+    from graph_helpers import run_graph
     from rclpy.context import Context
 
     from pursuit_bringup.run_config import RunConfig
@@ -49,20 +49,11 @@ def in_process(seed: int, predators: int, executor_kind: str) -> dict:
         os.environ["ROS_DOMAIN_ID"] = str(did)
         context = Context()
         rclpy.init(context=context)
-        nodes = []
         try:
             config = RunConfig().with_world(seed=seed, n_predators=predators)
-            world, coordinator, robots = build_graph(context, config)
-            nodes = [world, coordinator, *robots]
             executor = make_executor(executor_kind, context)
-            for node in nodes:
-                executor.add_node(node)
-            while not world.finished:
-                executor.spin_once(timeout_sec=0.1)
-            return world.summary()
+            return run_graph(context, executor, config, timeout=600.0)
         finally:
-            for node in nodes:
-                node.destroy_node()
             context.try_shutdown()
 
 

@@ -58,3 +58,26 @@ def build_graph(context, config: RunConfig, prefix: str = "/pursuit", timeouts=N
                                config, i, **common, **timeouts.get("predator", {})))
               for i in range(config.world.n_predators)]
     return world, coordinator, robots
+
+
+def run_graph(context, executor, config: RunConfig, timeout: float, timeouts=None,
+              during=None) -> dict:
+    """Build the graph, spin it (bounded) to the episode's end, destroy it; the world's
+    summary. ``during(world, robots)`` may act on the graph between spins and return
+    nodes it destroyed itself."""
+    from ros_helpers import spin_until
+
+    world, coordinator, robots = build_graph(context, config, timeouts=timeouts)
+    nodes = [world, coordinator, *robots]
+    gone: list = []
+    for node in nodes:
+        executor.add_node(node)
+    try:
+        if during is not None:
+            gone = during(world, robots) or []
+        assert spin_until(executor, lambda: world.finished, timeout=timeout)
+        return world.summary()
+    finally:
+        for node in nodes:
+            if node not in gone:
+                node.destroy_node()

@@ -30,6 +30,7 @@ from pursuit_sim.ros_interface import (
     declare_dataclass,
     declare_executor,
     declare_value,
+    finished_and_exiting,
     finite,
     run_node,
 )
@@ -206,10 +207,7 @@ def team_message(team: Team) -> TeamAssignment:
 
 
 def main(argv: list[str] | None = None) -> int:
-    def done(node: CoordinatorNode) -> bool:
-        return node.finished and node.exit_on_finish
-
-    return run_node("coordinator_node", CoordinatorNode, done, argv=argv)
+    return run_node("coordinator_node", CoordinatorNode, finished_and_exiting, argv=argv)
 
 
 if __name__ == "__main__":

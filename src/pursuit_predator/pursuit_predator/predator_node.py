@@ -40,6 +40,7 @@ from pursuit_sim.ros_interface import (
     declare_dataclass,
     declare_executor,
     declare_value,
+    finished_and_exiting,
     from_cell,
     run_node,
     teams_from_message,
@@ -328,10 +329,7 @@ class PredatorNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    def done(node: PredatorNode) -> bool:
-        return node.finished and node.exit_on_finish
-
-    return run_node("predator_node", PredatorNode, done, argv=argv)
+    return run_node("predator_node", PredatorNode, finished_and_exiting, argv=argv)
 
 
 if __name__ == "__main__":

@@ -213,6 +213,12 @@ class DropLog:
         self.counts[reason] += 1
 
 
+def finished_and_exiting(node) -> bool:
+    """The usual end of a robot or coordinator: the episode is over and the node was
+    not asked to stay up (``exit_on_finish``)."""
+    return node.finished and node.exit_on_finish
+
+
 def run_node(prog: str, make_node, done, linger: float = 0.0, argv=None) -> int:
     """``main()`` of every node (after ros2/demos): init, spin until ``done(node)``, then
     optionally keep spinning ``linger`` s (so late readers get the last messages), and

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from pursuit_sim import scenes
 from pursuit_sim.grid import Grid
 
 
@@ -21,26 +22,8 @@ def open_grid():
 
 
 def parse_scene(rows: list[str], topology: str = "bounded"):
-    """Rows drawn north first; '#' obstacle, '0'-'9' predators, 'a'-'j' evaders, '.' free.
-
-    Returns (grid, predator cells by id, evader cells by id).
-    """
-    height, width = len(rows), len(rows[0])
-    assert all(len(r) == width for r in rows), "ragged scene"
-    blocked = np.zeros((height, width), dtype=bool)
-    preds, evs = {}, {}
-    for row_index, row in enumerate(rows):
-        y = height - 1 - row_index
-        for x, ch in enumerate(row):
-            cell = y * width + x
-            if ch == "#":
-                blocked[y, x] = True
-            elif ch.isdigit():
-                preds[int(ch)] = cell
-            elif ch.isalpha():
-                evs[ord(ch) - ord("a")] = cell
-            else:
-                assert ch == ".", f"unknown scene character {ch!r}"
+    """(grid, predator cells by id, evader cells by id) of an ASCII scene."""
+    blocked, preds, evs = scenes.parse_scene(rows)
     return Grid(blocked, topology), preds, evs
 
 

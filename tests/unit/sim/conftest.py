@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
+from pursuit_sim import scenes
 from pursuit_sim.config import WorldConfig
 from pursuit_sim.world import World
 
@@ -14,26 +14,8 @@ def pytest_configure(config):
 
 
 def parse_scene(rows: list[str]):
-    """Rows drawn north first; '#' obstacle, '0'-'9' predators, 'a'-'j' evaders.
-
-    Returns (blocked[y, x], predator cells by id, evader cells by id).
-    """
-    height, width = len(rows), len(rows[0])
-    assert all(len(r) == width for r in rows), "ragged scene"
-    blocked = np.zeros((height, width), dtype=bool)
-    preds, evs = {}, {}
-    for row_index, row in enumerate(rows):
-        y = height - 1 - row_index
-        for x, ch in enumerate(row):
-            cell = y * width + x
-            if ch == "#":
-                blocked[y, x] = True
-            elif ch.isdigit():
-                preds[int(ch)] = cell
-            elif ch.isalpha():
-                evs[ord(ch) - ord("a")] = cell
-            else:
-                assert ch == ".", f"unknown scene character {ch!r}"
+    """(blocked[y, x], predator cells, evader cells) of an ASCII scene, ids 0..n-1."""
+    blocked, preds, evs = scenes.parse_scene(rows)
     assert sorted(preds) == list(range(len(preds))), "predator ids must be 0..n-1"
     assert sorted(evs) == list(range(len(evs))), "evader ids must be a.. in order"
     return blocked, [preds[i] for i in range(len(preds))], [evs[i] for i in range(len(evs))]
