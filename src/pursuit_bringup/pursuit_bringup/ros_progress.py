@@ -10,6 +10,7 @@ so a piped run's output stays the plain progress lines.
 
 from __future__ import annotations
 
+import time
 from typing import TextIO
 
 import rclpy
@@ -19,7 +20,7 @@ from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
-from pursuit_sim.ros_interface import MAP_QOS, PROTOCOL_QOS, Topics
+from pursuit_sim.ros_interface import LATEST_QOS, MAP_QOS, Topics
 from pursuit_sim.ros_world_messages import blocked_from_occupancy
 
 from .run_config import RunConfig
@@ -47,9 +48,9 @@ class ProgressLine:
         self.node = Node("run_monitor", context=self.context, namespace=prefix)
         topics = Topics(prefix)
         self.node.create_subscription(WorldState, topics.world_state, self._on_state,
-                                      PROTOCOL_QOS)
+                                      LATEST_QOS)
         self.node.create_subscription(TeamAssignmentArray, topics.teams, self._on_teams,
-                                      PROTOCOL_QOS)
+                                      LATEST_QOS)
         if self.view:
             self.node.create_subscription(OccupancyGrid, topics.map, self._on_map, MAP_QOS)
         self.executor = SingleThreadedExecutor(context=self.context)
@@ -85,9 +86,14 @@ class ProgressLine:
                 f"teams {teams or '-'}")
 
     def poll(self, timeout: float = 0.0) -> None:
-        """Take what has arrived (waiting up to ``timeout`` s for it), then redraw."""
-        self.executor.spin_once(timeout_sec=timeout)
-        for _ in range(4):
+        """Wait ``timeout`` s, take the latest state and teams, then redraw.
+
+        Sleeping rather than spinning for the wait: a spin returns at every sample, and
+        the line needs no more than ten redraws a second (the readers keep only the
+        latest sample, so nothing piles up meanwhile)."""
+        if timeout > 0:
+            time.sleep(timeout)
+        for _ in range(3):  # a state, its teams, and the map once
             self.executor.spin_once(timeout_sec=0)
         if self.view:
             text = self.text()

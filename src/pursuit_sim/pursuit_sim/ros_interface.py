@@ -54,6 +54,13 @@ WATCHED_QOS = QoSProfile(depth=50, history=HistoryPolicy.KEEP_LAST,
                          liveliness=LivelinessPolicy.AUTOMATIC,
                          liveliness_lease_duration=Duration(seconds=LIVELINESS_LEASE),
                          deadline=Duration(seconds=DEADLINE))
+# Watchers that show the run to a person (the launcher's progress line) want the latest
+# sample only: depth 1, volatile. A reader with a deep reliable history would make the
+# monitor take (and deserialize) every state and every teams relay, which cost the
+# launcher process more CPU per tick than a robot (measured: 3.5 ms a tick at 35 ticks/s).
+LATEST_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.VOLATILE)
 # The latest markers are latched too: a viewer (or the recorder) that joins late gets
 # the current picture at once, not after the next redraw.
 MARKERS_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
