@@ -18,7 +18,7 @@ every tick, in a team or not, for every team, from the shared sightings and pose
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 from pursuit_sim.capture_probability import DEFAULT_WEIGHTS, CaptureWeights
@@ -30,6 +30,7 @@ from .expectation import ExpectationMap, SightIndex, search_action
 from .forecast import forecast_all
 from .greedy import capturing_step, split_occupied, step_towards
 from .intercept import FlightTracker, plan_intercepts
+from .last_call import LastCall
 from .memory import Sighting, SightingMemory
 from .params import PredatorParams
 from .qlearning.motion import TeamMotion
@@ -37,6 +38,40 @@ from .qlearning.situation import TeamSituation, free_sides, member_view
 from .targets import assign_all_targets
 
 Teams = Mapping[int, Sequence[int]]
+_LAST_POSES: LastCall[dict[int, int]] = LastCall()
+
+
+class TeamPlan:
+    """One tick's forecasts, interception cells, commitments and (computed on first
+    use) targets of every team; shared by the robots of a process, so read-only."""
+
+    def __init__(self, forecasts: dict[int, int], intercepts: dict[int, int],
+                 commits: dict[int, tuple[int, int]], targets: Callable[[], dict[int, int]]):
+        self.forecasts = forecasts
+        self.intercepts = intercepts
+        self.commits = commits
+        self._targets = targets
+        self._computed: dict[int, int] | None = None
+
+    def targets(self) -> dict[int, int]:
+        if self._computed is None:
+            self._computed, self._targets = self._targets(), None
+        return self._computed
+
+
+_LAST_PLAN: LastCall[TeamPlan] = LastCall()
+
+
+def poses(predator_cells: Mapping[int, int] | Sequence[int]) -> dict[int, int]:
+    """predator id -> cell as ints. The robots of one process get one dict for equal
+    poses (``last_call``): brains only read it, and later equal-input look-ups that
+    hold it compare by identity."""
+    if isinstance(predator_cells, Mapping):
+        key = ("by id", tuple(predator_cells.items()))
+        return _LAST_POSES.get(key, lambda: {int(k): int(v) for k, v in key[1]})
+    key = ("in order", tuple(predator_cells))
+    return _LAST_POSES.get(key, lambda: {i: int(v) for i, v in enumerate(key[1])})
+
 
 
 @dataclass(frozen=True)
@@ -97,9 +132,7 @@ class PredatorBrain:
                 visible_evaders: Iterable[tuple[int, int, int]]) -> list[Sighting]:
         """Take the tick's poses and own view ``(evader_id, type, cell)``; return the
         sightings to broadcast. The expectation advances once per tick."""
-        if not isinstance(predator_cells, Mapping):
-            predator_cells = dict(enumerate(predator_cells))
-        self.predator_cells = {int(k): int(v) for k, v in predator_cells.items()}
+        self.predator_cells = poses(predator_cells)
         if self.predator_id not in self.predator_cells:
             raise ValueError(f"predator_cells must include predator {self.predator_id}")
         if self._updated_tick != tick:
@@ -135,13 +168,13 @@ class PredatorBrain:
         """(action, target cell) for this tick; target None while searching."""
         self._update_team(tick, teams)
         known = self.memory.known()
-        forecasts = self._forecasts(known) if teams else {}
-        intercepts, self._committed = self._intercepts(tick, teams, known, forecasts)
+        plan = self._team_plan(tick, teams, known)
+        forecasts, self._committed = plan.forecasts, plan.commits
         in_team = self.team is not None and self.team in self.memory
         every_team = self.motion is not None and self.motion.learning and not self.motion.shared
         if not (in_team or (every_team and teams)):
             return self._search(tick, known), None
-        targets = self._targets(teams, known, forecasts, intercepts)
+        targets = plan.targets()
         moves = self._team_moves(tick, teams, known, forecasts, targets, every_team)
         target = targets.get(self.predator_id) if in_team else None
         if target is None:
@@ -161,10 +194,29 @@ class PredatorBrain:
         known = self.memory.known()
         forecasts = self._forecasts(known)
         tick = self._updated_tick if self._updated_tick is not None else 0
+        self.flights.observe(tick, known)
         intercepts, _ = self._intercepts(tick, teams, known, forecasts)
         return self._targets(teams, known, forecasts, intercepts)
 
     # -- helpers -------------------------------------------------------------------------
+    def _team_plan(self, tick: int, teams: Teams, known: Sequence[Sighting]) -> TeamPlan:
+        """Every team's forecasts, interceptions and targets: a pure function of the
+        shared inputs, so the robots of one process compute it once a tick
+        (``last_call``; the flights advance per robot first, as before)."""
+        self.flights.observe(tick, known)
+        snapshot = tuple((e, tuple(m)) for e, m in teams.items())
+        key = (self.context, self.weights, tick, snapshot, self.predator_cells, known,
+               self.flights.flights, self._committed)
+        return _LAST_PLAN.get(key, lambda: self._new_plan(tick, dict(snapshot), known))
+
+    def _new_plan(self, tick: int, teams: Teams, known: Sequence[Sighting]) -> TeamPlan:
+        forecasts = self._forecasts(known) if teams else {}
+        intercepts, commits = self._intercepts(tick, teams, known, forecasts)
+        grid, cells, sight, params = self.grid, self.predator_cells, self.context.sight, self.params
+        evader_cells = {s.evader_id: s.cell for s in known}
+        return TeamPlan(forecasts, intercepts, commits, lambda: assign_all_targets(
+            grid, teams, cells, forecasts, evader_cells, sight, params, intercepts))
+
     def _forecasts(self, known: Sequence[Sighting]) -> dict[int, int]:
         return forecast_all(self.grid, self.context.sight, known, self.predator_cells.values(),
                             self.params.forecast_model, self.weights)
@@ -178,8 +230,7 @@ class PredatorBrain:
     def _intercepts(self, tick: int, teams: Teams, known: Sequence[Sighting],
                     forecasts: Mapping[int, int]
                     ) -> tuple[dict[int, int], dict[int, tuple[int, int]]]:
-        """(interception cells, new commitments); the flights advance once per tick."""
-        self.flights.observe(tick, known)
+        """(interception cells, new commitments) from the flights as observed."""
         p = self.params
         if not p.intercept or not teams:
             return {}, {}

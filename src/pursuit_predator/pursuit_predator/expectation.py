@@ -17,6 +17,7 @@ line-of-sight rule as the world's), so a robot zeroes exactly the cells predator
 from __future__ import annotations
 
 from collections.abc import Collection, Iterable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -24,6 +25,46 @@ from pursuit_sim.grid import ACTIONS, STAY, Grid
 from pursuit_sim.perception import SightTable
 
 from .greedy import step_towards
+from .last_call import LastCall
+
+
+@dataclass(frozen=True, eq=False)
+class _Expectation:
+    """One tick's v (pad slot last), the mask seen that tick and its dN; read-only
+    arrays, so robots can share it. Compared by identity (``eq=False``)."""
+
+    values: np.ndarray
+    seen: np.ndarray
+    d_new: int
+
+
+_LAST_UPDATE: LastCall[_Expectation] = LastCall()  # the robots of a process share states
+_LAST_INITIAL: LastCall[_Expectation] = LastCall()
+
+
+def _initial(sight: SightIndex, free: np.ndarray) -> _Expectation:
+    """v = 1 on free cells at start; the same object for the maps of one sight index."""
+    def build() -> _Expectation:
+        values = free.astype(np.float64)
+        seen = np.zeros(free.size, dtype=bool)
+        values.setflags(write=False)
+        seen.setflags(write=False)
+        return _Expectation(values, seen, 0)
+    return _LAST_INITIAL.get(sight, build)
+
+
+def _advance(state: _Expectation, sight: SightIndex, free: np.ndarray, n_free: int,
+             predator_cells: tuple[int, ...]) -> _Expectation:
+    """The update rule of the module docstring, into new arrays."""
+    seen = sight.seen_mask(predator_cells) & free
+    d_new = int(np.count_nonzero(seen & ~state.seen))
+    grow = max(d_new, 1) / n_free
+    values = np.minimum(state.values + grow, 1.0)
+    values[seen] = 0.0
+    values[~free] = 0.0
+    values.setflags(write=False)
+    seen.setflags(write=False)
+    return _Expectation(values, seen, d_new)
 
 
 class SightIndex:
@@ -55,7 +96,14 @@ class SightIndex:
 
 
 class ExpectationMap:
-    """v(x, t) over all cells, and G(y, t) = sum of v over the area seen from y."""
+    """v(x, t) over all cells, and G(y, t) = sum of v over the area seen from y.
+
+    Every robot advances its own map from the same public poses, so in one process
+    (the headless runner, a group node) R maps would compute R equal arrays a tick.
+    The state is therefore immutable (``_Expectation``) and each update is remembered
+    (``last_call``, keyed by the previous state object and the poses): the first robot
+    computes the new state, the others with the same history take the same object.
+    """
 
     def __init__(self, grid: Grid, sight: SightIndex):
         self.grid = grid
@@ -63,39 +111,44 @@ class ExpectationMap:
         self.free = np.append(~grid.blocked_flat, False)
         self.n_free = max(1, int(self.free.sum()))
         # values[-1] is the pad slot: always 0, so padded sight rows sum correctly.
-        self.values = self.free.astype(np.float64)
-        self._seen = np.zeros(grid.n_cells + 1, dtype=bool)
+        self._state = _initial(sight, self.free)
+
+    @property
+    def values(self) -> np.ndarray:
+        """v with the pad slot last, writable (to set a scene by hand): the map first
+        takes a private copy of a state it may share with others."""
+        state = self._state
+        if not state.values.flags.writeable:
+            self._state = _Expectation(state.values.copy(), state.seen, state.d_new)
+        return self._state.values
 
     @property
     def v(self) -> np.ndarray:
         """v(x, t) for the grid's cells (a read-only view)."""
-        view = self.values[:-1]
+        view = self._state.values[:-1]
         view.flags.writeable = False
         return view
 
     def update(self, predator_cells: Iterable[int]) -> int:
         """Apply one tick with the predators at ``predator_cells``; return dN."""
-        seen = self.sight.seen_mask(predator_cells) & self.free
-        d_new = int(np.count_nonzero(seen & ~self._seen))
-        grow = max(d_new, 1) / self.n_free
-        values = self.values
-        np.minimum(values + grow, 1.0, out=values)
-        values[seen] = 0.0
-        values[~self.free] = 0.0
-        self._seen = seen
-        return d_new
+        cells = tuple(predator_cells)
+        state = self._state
+        self._state = _LAST_UPDATE.get(
+            (self.sight, state, cells),
+            lambda: _advance(state, self.sight, self.free, self.n_free, cells))
+        return self._state.d_new
 
     def gain(self, cells: np.ndarray | Iterable[int]) -> np.ndarray:
         """G(y, t) for every y in ``cells``."""
         cells = np.asarray(cells, dtype=np.intp)
-        return self.values[self.sight.index[cells]].sum(axis=1)
+        return self._state.values[self.sight.index[cells]].sum(axis=1)
 
     def richest_cell(self, origin: int) -> int | None:
         """The cell of largest v; ties: nearest by path from ``origin``, then lowest index.
 
         None when every cell is 0 (nothing left to search).
         """
-        v = self.values[:-1]
+        v = self._state.values[:-1]
         top = float(v.max())
         if top <= 0.0:
             return None

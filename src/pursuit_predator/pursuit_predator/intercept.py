@@ -38,6 +38,7 @@ from dataclasses import dataclass
 
 from pursuit_sim.grid import ACTIONS, STAY, Grid
 
+from .last_call import LastCall
 from .memory import Sighting
 
 
@@ -62,32 +63,61 @@ def move_action(grid: Grid, a: int, b: int) -> int | None:
 
 
 class FlightTracker:
-    """Per evader id, its ``Flight``; fed once per tick with the merged memory."""
+    """Per evader id, its ``Flight``; fed once per tick with the merged memory.
+
+    ``flights`` is never changed in place (each update builds a new dict) and updates
+    are remembered (``last_call``): the robots of one process, fed the same memory,
+    share one dict instead of each keeping an equal copy.
+    """
 
     def __init__(self, grid: Grid):
         self.grid = grid
         self.flights: dict[int, Flight] = {}
+        self._observed: tuple = ()  # (tick, known, flights) of the last observe
 
     def observe(self, tick: int, known: Iterable[Sighting]) -> None:
         """Take the sightings of ``tick`` (older ones change nothing); idempotent."""
-        for s in known:
-            if s.tick != tick:
-                continue
-            old = self.flights.get(s.evader_id)
-            if old is not None and old.tick == tick:
-                continue
-            action = None
-            if old is not None and old.tick == tick - 1:
-                action = move_action(self.grid, old.cell, s.cell)
-            if action is None or action == STAY:
-                self.flights[s.evader_id] = Flight(s.cell, tick, STAY, 0)
-            else:
-                run = old.run + 1 if action == old.heading else 1
-                self.flights[s.evader_id] = Flight(s.cell, tick, action, run)
+        grid, flights, known = self.grid, self.flights, tuple(known)
+        if self._observed == (tick, known, flights):
+            return  # observed already: a second call would change nothing
+        self.flights = _LAST_OBSERVE.get((grid, tick, known, flights),
+                                         lambda: _observed(grid, flights, tick, known))
+        self._observed = (tick, known, self.flights)
 
     def forget(self, evader_id: int) -> None:
         """The evader was captured and relocated: its flight is over."""
-        self.flights.pop(evader_id, None)
+        flights = self.flights
+        if evader_id in flights:
+            self.flights = _LAST_FORGET.get(
+                (flights, evader_id),
+                lambda: {k: v for k, v in flights.items() if k != evader_id})
+
+
+_LAST_OBSERVE: LastCall[dict[int, Flight]] = LastCall()
+_LAST_FORGET: LastCall[dict[int, Flight]] = LastCall()
+
+
+def _observed(grid: Grid, flights: dict[int, Flight], tick: int,
+              known: tuple[Sighting, ...]) -> dict[int, Flight]:
+    """``flights`` after the sightings of ``tick`` (the same dict if none is new)."""
+    out = None
+    for s in known:
+        if s.tick != tick:
+            continue
+        old = flights.get(s.evader_id)
+        if old is not None and old.tick == tick:
+            continue
+        action = None
+        if old is not None and old.tick == tick - 1:
+            action = move_action(grid, old.cell, s.cell)
+        if action is None or action == STAY:
+            new = Flight(s.cell, tick, STAY, 0)
+        else:
+            new = Flight(s.cell, tick, action, old.run + 1 if action == old.heading else 1)
+        if out is None:
+            out = dict(flights)
+        out[s.evader_id] = new
+    return flights if out is None else out
 
 
 def in_front(grid: Grid, member: int, evader: int, heading: int) -> bool:
