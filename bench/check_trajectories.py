@@ -6,7 +6,7 @@ so the default motion is joint Q-learning) or, for ``scale:*``, the first ticks 
 bench's 128 x 128 scenario (``bench_headless.py``, RunConfig defaults: greedy motion).
 Per case it records the ticks, the world's ``trajectory_sha256`` and a ``protocol``
 SHA-256 over everything that crossed the protocol each tick (sightings, attributes with
-their floats' exact repr, teams, actions), so a change in the last bit of an attribute
+their floats in exact hex, teams, actions), so a change in the last bit of an attribute
 is caught even when the teams happen to come out the same.
 
     . env.sh && python bench/check_trajectories.py            # compare, exit 1 on a change
@@ -64,12 +64,19 @@ class HashingTrace(list):
         self.sha = hashlib.sha256()
 
     def append(self, entry: dict) -> None:
-        sightings = {pid: sorted(map(repr, entry["sightings"][pid]))
+        sightings = {pid: sorted(map(exact, entry["sightings"][pid]))
                      for pid in sorted(entry["sightings"])}
-        attributes = sorted(map(repr, entry["attributes"]))
+        attributes = sorted(map(exact, entry["attributes"]))
         parts = (entry["tick"], entry["online"], entry["captured"], sightings, attributes,
-                 [repr(t) for t in entry["teams"]], sorted(entry["actions"].items()))
+                 [exact(t) for t in entry["teams"]], sorted(entry["actions"].items()))
         self.sha.update(repr(parts).encode())
+
+
+def exact(record) -> str:
+    """A dataclass record with its floats as exact hex (a numpy float64 and a Python
+    float of the same value are the same here: only the value crosses the protocol)."""
+    values = [float(v).hex() if isinstance(v, float) else repr(v) for v in vars(record).values()]
+    return f"{type(record).__name__}({', '.join(values)})"
 
 
 def build(kind: str, args: list[str]) -> RunConfig:
