@@ -21,6 +21,7 @@ were lost):
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -80,6 +81,41 @@ class PotentialField:
         return total
 
 
+    def forces(self, robot_cell: int, evader_cells: np.ndarray) -> list[float]:
+        """``force(robot_cell, e)`` for every e in ``evader_cells``, the same floats
+        bit for bit: the same IEEE operations in the same order, elementwise (no
+        reduction, so no summation order to differ; ``math.hypot`` as before)."""
+        dx, dy = _offsets(self.grid, robot_cell, evader_cells)
+        d = np.array([math.hypot(x, y) for x, y in zip(dx.tolist(), dy.tolist(), strict=True)])
+        total = self.xi * d
+        rho = float(self.rho[robot_cell])
+        rho0 = self._effective_rho0s(evader_cells)
+        push_at = np.flatnonzero((rho <= rho0) & (d != 0.0))
+        if push_at.size:
+            ax, ay = self.away[robot_cell]
+            push = self.eta * (1.0 / rho - 1.0 / rho0[push_at]) / (rho * rho)
+            total[push_at] += push * (ax * dx[push_at] + ay * dy[push_at]) / d[push_at]
+        total[d == 0.0] = 0.0
+        return total.tolist()
+
+    def _effective_rho0s(self, evader_cells: np.ndarray) -> np.ndarray:
+        if self.bound == "none":
+            return np.full(evader_cells.size, self.rho0)
+        return np.minimum(np.minimum(self.rho0, self.rho[evader_cells]), self.d1)
+
+
+def _offsets(grid: Grid, a: int, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``grid.offset(a, c)`` for every c in ``cells`` (int64 arrays: the same floor
+    modulo as Python's)."""
+    ax, ay = grid.coords(a)
+    dx = cells % grid.width - ax
+    dy = cells // grid.width - ay
+    if grid.torus:
+        dx = (dx + grid.width // 2) % grid.width - grid.width // 2
+        dy = (dy + grid.height // 2) % grid.height - grid.height // 2
+    return dx, dy
+
+
 class AttributeModel:
     """Computes RobotAttributes for a robot at a cell; holds per-map constants."""
 
@@ -103,6 +139,39 @@ class AttributeModel:
         cost = p.step_cost * steps + p.comm_cost + penalties
         return RobotAttributes(predator_id, evader_id, self.field.force(robot_cell, evader_cell),
                                cab, eli, path, cost, busy)
+
+
+    def for_evaders(self, predator_id: int, robot_cell: int, evaders: Sequence[tuple[int, int]],
+                    busy: bool, penalties: float) -> list[RobotAttributes]:
+        """``for_evader`` for every (evader id, cell) in ``evaders``, as numpy over the
+        evaders (a robot remembers about 100 at 128 x 128). Each value is computed by
+        the same IEEE operations in the same order, so the floats are identical; the
+        clips are written as Python's ``min``/``max`` decide (the first argument
+        unless the second is strictly beyond it)."""
+        if not evaders:
+            return []
+        p, rows = self.params, self.grid.distance_rows
+        ids = [e for e, _ in evaders]
+        cells = np.array([c for _, c in evaders], dtype=np.int64)
+        paths = [rows[c][robot_cell] for _, c in evaders]
+        path = np.array(paths, dtype=np.int64)
+        reachable = path != UNREACHABLE
+        raw = 1.0 - path / self.diameter
+        cab = np.where(reachable, _clip01(raw), 0.0)
+        beta = p.beta_busy if busy else p.beta_spare
+        eli = _clip01(p.alpha * cab + beta)
+        steps = np.where(reachable, path, self.diameter)
+        cost = p.step_cost * steps + p.comm_cost + penalties
+        forces = self.field.forces(robot_cell, cells)
+        return [RobotAttributes(predator_id, e, f, c, el, int(n), co, busy)
+                for e, f, c, el, n, co in zip(ids, forces, cab.tolist(), eli.tolist(), paths,
+                                              cost.tolist(), strict=True)]
+
+
+def _clip01(x: np.ndarray) -> np.ndarray:
+    """``min(1.0, max(0.0, x))`` elementwise, with Python's choice on ties."""
+    low = np.where(x > 0.0, x, 0.0)
+    return np.where(low < 1.0, low, 1.0)
 
 
 def grid_diameter(grid: Grid) -> int:

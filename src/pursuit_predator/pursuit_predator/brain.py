@@ -159,10 +159,9 @@ class PredatorBrain:
         """Attributes for every remembered evader, by evader id (``tick`` is the
         protocol's; busy is the membership of the last ``decide``)."""
         del tick
-        model, cell = self.context.model, self.cell
-        return [model.for_evader(self.predator_id, cell, s.evader_id, s.cell, self.busy,
-                                 self.penalties)
-                for s in self.memory.known()]
+        evaders = [(s.evader_id, s.cell) for s in self.memory.known()]
+        return self.context.model.for_evaders(self.predator_id, self.cell, evaders, self.busy,
+                                              self.penalties)
 
     def decide(self, tick: int, teams: Teams) -> tuple[int, int | None]:
         """(action, target cell) for this tick; target None while searching."""

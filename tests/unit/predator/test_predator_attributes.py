@@ -135,3 +135,29 @@ def test_both_force_bins_occur_on_a_default_map():
     forces = np.array([field.force(int(p), int(e)) for e in evaders for p in free if p != e])
     negative = float(np.mean(forces < 0))
     assert 0.005 < negative < 0.5
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("topology", ["torus", "bounded"])
+@pytest.mark.parametrize("bound", ["evader", "paper", "none"])
+def test_for_evaders_gives_for_evader_bit_for_bit(seed, topology, bound):
+    """The numpy path against the scalar reference, floats compared exactly (hex)."""
+    world = World(WorldConfig(seed=seed, width=30, height=20, topology=topology,
+                              obstacle_ratio=0.2))
+    grid, rng = world.grid, np.random.default_rng(seed)
+    model = AttributeModel(grid, PredatorParams(rho0_bound=bound, rho0=3.0))
+    free = grid.free_cells
+    for _ in range(30):
+        robot = int(rng.choice(free))
+        cells = rng.choice(grid.n_cells, size=int(rng.integers(0, 40))).tolist()
+        cells += [robot]  # d = 0
+        evaders = [(i, c) for i, c in enumerate(cells)]
+        busy, penalties = bool(rng.integers(2)), float(rng.choice([0.0, 10.0, 30.0]))
+        got = model.for_evaders(7, robot, evaders, busy, penalties)
+        want = [model.for_evader(7, robot, e, c, busy, penalties) for e, c in evaders]
+        assert [_exact(a) for a in got] == [_exact(a) for a in want]
+
+
+def _exact(attributes):
+    return tuple(float(v).hex() if isinstance(v, float) else (type(v), v)
+                 for v in vars(attributes).values())
