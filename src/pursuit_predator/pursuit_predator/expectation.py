@@ -148,13 +148,62 @@ class ExpectationMap:
 
         None when every cell is 0 (nothing left to search).
         """
-        v = self._state.values[:-1]
-        top = float(v.max())
-        if top <= 0.0:
+        state, grid = self._state, self.grid
+        if state.values.flags.writeable:  # a scene set by hand: it may change in place
+            richest = _richest(grid, state.values[:-1])
+        else:
+            richest = _LAST_RICHEST.get((grid, state), lambda: _richest(grid, state.values[:-1]))
+        if richest is None:
             return None
-        cands = np.flatnonzero(v >= top - 1e-12)
-        row = self.grid.distance_rows[origin]
-        return min(cands.tolist(), key=row.__getitem__)  # first minimum: lowest index
+        labels, first = richest
+        label = int(labels[origin])
+        return label if label >= 0 else first  # none reachable: the lowest index
+
+
+_LAST_RICHEST: LastCall[tuple[np.ndarray, int] | None] = LastCall()
+
+
+def _richest(grid: Grid, v: np.ndarray) -> tuple[np.ndarray, int] | None:
+    """(per cell its richest cell, the lowest richest cell), None when v is all 0.
+
+    Every searching robot asks for the richest cell nearest to it; one search from all
+    the richest cells at once (``nearest_labels``) answers them all for the tick,
+    instead of one distance row per robot cell."""
+    top = float(v.max())
+    if top <= 0.0:
+        return None
+    cands = np.flatnonzero(v >= top - 1e-12)
+    return nearest_labels(grid, cands), int(cands[0])
+
+
+def nearest_labels(grid: Grid, sources: np.ndarray) -> np.ndarray:
+    """Per cell, the source nearest to it by path, ties to the lowest source index;
+    -1 where no source is reachable.
+
+    A breadth-first search from every source at once, one level per loop: a cell
+    reached at level L takes the lowest label among the cells of level L - 1 next to
+    it, which is the lowest of its nearest sources (a nearest source of a cell is one
+    of a nearest source of its predecessor on a shortest path, and vice versa).
+    """
+    moves = grid.moves
+    label = np.full(grid.n_cells, -1, dtype=np.int64)
+    frontier = np.unique(np.asarray(sources, dtype=np.int64))
+    label[frontier] = frontier
+    while frontier.size:
+        nxt = moves[frontier]
+        lab = np.repeat(label[frontier], nxt.shape[1])
+        nxt = nxt.ravel()
+        keep = nxt >= 0
+        nxt, lab = nxt[keep], lab[keep]
+        keep = label[nxt] < 0
+        nxt, lab = nxt[keep], lab[keep]
+        order = np.lexsort((lab, nxt))
+        nxt, lab = nxt[order], lab[order]
+        first = np.ones(nxt.size, dtype=bool)
+        first[1:] = nxt[1:] != nxt[:-1]
+        frontier = nxt[first]
+        label[frontier] = lab[first]
+    return label
 
 
 def search_action(expectation: ExpectationMap, cell: int, occupied: Collection[int],

@@ -102,6 +102,14 @@ class Grid:
             table[ok, action] = target[ok]
         return table
 
+    @cached_property
+    def moves(self) -> np.ndarray:
+        """``moves[cell, k]``: the free cell N, E, S, W (k = 0..3) leads to, or -1; for
+        vectorised searches (read-only)."""
+        moves = self._move_table[:, 1:].copy()
+        moves.setflags(write=False)
+        return moves
+
     def target(self, cell: int, action: int) -> int:
         """The free cell ``action`` leads to from ``cell``, or -1 if it is blocked."""
         return int(self._move_table[cell, action])

@@ -167,3 +167,35 @@ def test_expectation_matches_private_copies_bit_for_bit(seed):
             assert emap.update(cells) == d_new
             assert emap.v.tobytes() == values[:-1].tobytes()
     assert maps[1].v.base is maps[2].v.base  # one shared array
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("topology", ["torus", "bounded"])
+def test_nearest_labels_match_the_distance_rows(seed, topology):
+    from pursuit_predator.expectation import nearest_labels
+    from pursuit_sim.grid import UNREACHABLE
+
+    world = World(WorldConfig(seed=seed, width=20, height=15, topology=topology,
+                              obstacle_ratio=0.3))
+    grid, rng = world.grid, np.random.default_rng(seed)
+    free = grid.free_cells
+    for size in (1, 3, 40):
+        sources = np.sort(rng.choice(free, size=size, replace=False))
+        labels = nearest_labels(grid, sources)
+        for cell in free.tolist():
+            row = grid.distance_rows[cell]
+            best = min(sources.tolist(), key=row.__getitem__)  # the old richest_cell rule
+            assert labels[cell] == (best if row[best] != UNREACHABLE else -1)
+
+
+def test_richest_cell_as_before_on_random_maps():
+    world = World(WorldConfig(seed=5, obstacle_ratio=0.3))
+    grid, rng = world.grid, np.random.default_rng(5)
+    emap = ExpectationMap(grid, SightIndex(SightTable(grid, 3.0, True)))
+    for _ in range(20):
+        emap.update(rng.choice(grid.free_cells, size=8, replace=False).tolist())
+        v = emap.v
+        cands = np.flatnonzero(v >= float(v.max()) - 1e-12).tolist()
+        for origin in rng.choice(grid.free_cells, size=10).tolist():
+            row = grid.distance_rows[origin]
+            assert emap.richest_cell(origin) == min(cands, key=row.__getitem__)
