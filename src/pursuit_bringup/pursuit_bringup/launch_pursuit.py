@@ -21,7 +21,7 @@ from pathlib import Path
 from .cli_types import int_at_least, positive_number
 from .launch_processes import ProcessGroup
 from .options import parse_run_args
-from .params_file import node_parameters, write_params_file
+from .params_file import group_timeouts, node_parameters, write_params_file
 from .ros_progress import ProgressLine
 from .run_config import RunConfig
 
@@ -115,7 +115,9 @@ def run(argv: list[str] | None = None) -> int:
     folder = _run_folder(root, args.out)
     summary_path = folder / "summary.json"
     params = write_params_file(folder / "params.yaml",
-                               node_parameters(config, PREFIX, summary_path=str(summary_path)))
+                               node_parameters(config, PREFIX, summary_path=str(summary_path),
+                                               timeouts=group_timeouts(args.robots_per_process),
+                                               robots_per_process=args.robots_per_process))
     (folder / "config.json").write_text(json.dumps(config.to_dict(), indent=2) + "\n")
     timeout = args.timeout or 60.0 + 0.2 * config.world.max_ticks
     group = ProcessGroup(folder / "logs", _environment())

@@ -31,14 +31,35 @@ def _clean(values: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+# The nodes' own defaults (s), nested so that the inner wait gives up first: the
+# coordinator (2) before the robots (3), the robots before the world (5).
+NESTED_TIMEOUTS = {"coordinator": 2.0, "predator": 3.0, "action": 5.0}
+
+
+def group_timeouts(robots_per_process: int) -> dict[str, float]:
+    """The nested timeouts for robots served ``robots_per_process`` to a process.
+
+    A process that serves N robots on one executor answers a tick only after all N have
+    sensed (measured: 200 robots in 4 processes of 50 took about 3 s a tick, past the
+    coordinator's 2 s, which then formed teams without the last robots, and the
+    trajectory left the headless one). So the waits grow with N, one tenth of the
+    defaults per robot beyond ten, keeping their order; one robot a process keeps them.
+    """
+    scale = max(1.0, robots_per_process / 10.0)
+    return {} if scale == 1.0 else {k: v * scale for k, v in NESTED_TIMEOUTS.items()}
+
+
 def node_parameters(config: RunConfig, prefix: str = "/pursuit",
                     timeouts: dict[str, float] | None = None,
-                    summary_path: str = "", history_path: str = "") -> dict[str, dict]:
-    """Parameters per node name (without the ros__parameters level)."""
+                    summary_path: str = "", history_path: str = "",
+                    robots_per_process: int = 1) -> dict[str, dict]:
+    """Parameters per node name (without the ros__parameters level). ``timeouts`` (s):
+    ``action`` (the world's), ``coordinator`` and ``predator`` (their input timeouts),
+    ``input`` (both of those); absent keys keep the nodes' defaults."""
     timeouts = timeouts or {}
     w = config.world
     world = {**asdict(w), "prefix": prefix, "run_config": json.dumps(config.to_dict()),
-             "summary_path": summary_path}
+             "summary_path": summary_path, "robots_per_process": robots_per_process}
     if "action" in timeouts:
         world["action_timeout"] = float(timeouts["action"])
     coordinator = {**asdict(config.coordinator), "seed": w.seed, "prefix": prefix,
@@ -49,8 +70,12 @@ def node_parameters(config: RunConfig, prefix: str = "/pursuit",
                 "policy_file": policy, "learn_online": config.learn_online,
                 "topology": w.topology, "n_predators": w.n_predators,
                 "l1": w.l1, "l2": w.l2, "l3": w.l3, "l4": w.l4}
-    if "input" in timeouts:
+    if "input" in timeouts:  # one value for both (tests)
         coordinator["input_timeout"] = predator["input_timeout"] = float(timeouts["input"])
+    if "coordinator" in timeouts:
+        coordinator["input_timeout"] = float(timeouts["coordinator"])
+    if "predator" in timeouts:
+        predator["input_timeout"] = float(timeouts["predator"])
     base = prefix.rstrip("/")
     return {
         f"{base}/world": _clean(world),

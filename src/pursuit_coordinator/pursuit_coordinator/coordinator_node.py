@@ -31,6 +31,7 @@ from pursuit_sim.ros_interface import (
     declare_dataclass,
     declare_executor,
     declare_value,
+    fan_in_qos,
     finished_and_exiting,
     run_node,
 )
@@ -86,8 +87,9 @@ class CoordinatorNode(Node):
         t = self.topics
         self.teams_pub = None  # created once every input is discovered: robots wait for it
         self.create_subscription(WorldState, t.world_state, self._on_state, PROTOCOL_QOS)
-        self.create_subscription(SightingArray, t.sightings, self._on_sightings, PROTOCOL_QOS)
-        self.create_subscription(AttributeArray, t.attributes, self._on_attributes, PROTOCOL_QOS)
+        every_robot = fan_in_qos(self.expected_predators)
+        self.create_subscription(SightingArray, t.sightings, self._on_sightings, every_robot)
+        self.create_subscription(AttributeArray, t.attributes, self._on_attributes, every_robot)
         self.create_timer(0.05, self._on_timer)
 
     def _history(self) -> History:
@@ -175,8 +177,8 @@ class CoordinatorNode(Node):
         if not timed_out and not (self.sightings.complete and self.attributes.complete):
             return
         self.deadline.stop()
-        if timed_out:
-            missing = sorted(self.sightings.missing | self.attributes.missing)
+        missing = sorted(self.sightings.missing | self.attributes.missing) if timed_out else []
+        if missing:
             self.get_logger().warning(f"tick {tick}: no input from predators {missing} within "
                                       f"{self.input_timeout:g} s; forming teams without them")
         received = [item for _, item in self.sightings.in_order()]
@@ -191,7 +193,7 @@ class CoordinatorNode(Node):
         self.teams_pub.publish(TeamAssignmentArray(
             header=Header(stamp=self.get_clock().now().to_msg(), frame_id="map"),
             tick=tick, teams=[team_message(t) for t in teams],
-            sightings=[message for _, message in received]))
+            sightings=[message for _, message in received], missing_inputs=missing))
         self.published_tick = tick
 
     def _announce_if_ready(self) -> None:

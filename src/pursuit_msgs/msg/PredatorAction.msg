@@ -12,3 +12,5 @@ uint8 action               # one of the constants above
 bool has_target            # true when in a team: target is its chosen cell next to the evader
 Cell target
 int32 team_evader_id       # the evader its team hunts, -1 when searching
+bool partial_input         # true when the robot acted at its input timeout, without the
+                           # teams or some robot's sightings of this tick

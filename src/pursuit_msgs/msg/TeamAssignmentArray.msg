@@ -5,3 +5,5 @@ TeamAssignment[] teams
 SightingArray[] sightings  # every online robot's sightings of this tick, relayed as the
                            # coordinator received them (sender order), so a robot reads
                            # one message instead of one per robot
+uint16[] missing_inputs    # robots the coordinator waited for but formed these teams
+                           # without (its input timeout passed): empty on a normal tick

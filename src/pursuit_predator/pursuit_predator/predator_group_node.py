@@ -3,7 +3,12 @@ composition puts several components in one container.
 
 Every robot keeps its own node, namespace (``<prefix>/predator_<id>``), parameters and
 topics, so the graph is the same as with one process per robot; only the process is
-shared. One rclpy context is one DDS participant, so 200 robots in 4 processes are 4
+shared, and with it the two inputs every robot reads alike (the world state and the
+teams with their relayed sightings): one subscription each for the whole process, on a
+``predator_group_<first id>`` node, handing the same message to every robot in id order.
+With a subscription a robot, fifty robots took and deserialized each of these fifty
+times a tick (with 200 robots the relay alone holds 200 sighting arrays).
+One rclpy context is one DDS participant, so 200 robots in 4 processes are 4
 participants, well under the per-host limit (about 120) that one process per robot
 meets. The parameters come from ``--ros-args`` (a ``--params-file`` entry for
 ``/**/predator`` reaches every robot); the ids from ``--ids``:
@@ -68,8 +73,55 @@ class SharedMaps:
         return self._built[key]
 
 
-def make_nodes(ids: list[int], prefix: str, context=None) -> list:
-    """One robot node per id, in ``<prefix>/predator_<id>``, sharing the map tables."""
+class SharedInputs:
+    """One world-state and one teams subscription for the robots of a process.
+
+    Each message goes to every robot in id order, as the robots' own subscriptions
+    would have delivered it; the handlers only read it. The coordinator's liveliness
+    and deadline events reach every robot too, so coordinator loss is handled per
+    robot exactly as with one process each.
+    """
+
+    def __init__(self, node, prefix: str) -> None:
+        from pursuit_msgs.msg import TeamAssignmentArray, WorldState
+        from rclpy.event_handler import SubscriptionEventCallbacks
+
+        from pursuit_sim.ros_interface import PROTOCOL_QOS, WATCHED_QOS, Topics
+
+        self.node = node
+        self.robots: list = []
+        topics = Topics(prefix)
+        node.create_subscription(WorldState, topics.world_state, self._on_state, PROTOCOL_QOS)
+        node.create_subscription(
+            TeamAssignmentArray, topics.teams, self._on_teams, WATCHED_QOS,
+            event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_liveliness,
+                                                       deadline=self._on_deadline))
+
+    def join(self, robot) -> None:
+        self.robots.append(robot)
+        self.robots.sort(key=lambda r: r.predator_id)
+
+    def _on_state(self, message) -> None:
+        for robot in self.robots:
+            robot._on_state(message)
+
+    def _on_teams(self, message) -> None:
+        for robot in self.robots:
+            robot._on_teams(message)
+
+    def _on_liveliness(self, info) -> None:
+        for robot in self.robots:
+            robot._on_coordinator_liveliness(info.alive_count)
+
+    def _on_deadline(self, info) -> None:
+        for robot in self.robots:
+            robot.faults.update(["deadline_missed"])
+
+
+def make_nodes(ids: list[int], prefix: str, context=None) -> tuple[list, object]:
+    """One robot node per id, in ``<prefix>/predator_<id>``, sharing the map tables and
+    the common inputs; and the node that holds those inputs' subscriptions."""
+    from rclpy.node import Node
     from rclpy.parameter import Parameter
 
     from .brain import PredatorBrain
@@ -77,6 +129,9 @@ def make_nodes(ids: list[int], prefix: str, context=None) -> list:
     from .qlearning.loader import build_motion
 
     maps = SharedMaps()
+    hub = Node(f"{NODE_NAME}_group_{ids[0]}", namespace=prefix.rstrip("/") or "/",
+               context=context)
+    inputs = SharedInputs(hub, prefix)
 
     class GroupedPredatorNode(PredatorNode):
         def _build_brain(self, blocked) -> PredatorBrain:
@@ -85,26 +140,31 @@ def make_nodes(ids: list[int], prefix: str, context=None) -> list:
             return PredatorBrain(self.predator_id, grid, self.params, self.weights, shared,
                                  motion)
 
-    return [GroupedPredatorNode(namespace=f"{prefix.rstrip('/')}/predator_{i}",
-                                context=context,
-                                parameter_overrides=[Parameter("id", value=i),
-                                                     Parameter("prefix", value=prefix)])
-            for i in ids]
+        def _subscribe_common(self) -> None:
+            inputs.join(self)
+
+    robots = [GroupedPredatorNode(namespace=f"{prefix.rstrip('/')}/predator_{i}",
+                                  context=context,
+                                  parameter_overrides=[Parameter("id", value=i),
+                                                       Parameter("prefix", value=prefix)])
+              for i in ids]
+    return robots, hub
 
 
-def spin_group(nodes: list, period: float = 0.1) -> None:
-    """Spin every node on one executor (the first node's ``executor`` parameter) until
+def spin_group(robots: list, hub=None, period: float = 0.1) -> None:
+    """Spin every node on one executor (the first robot's ``executor`` parameter) until
     every robot's episode is over or the context shuts down."""
     import rclpy
 
     from pursuit_sim.ros_interface import finished_and_exiting, make_executor
 
-    context = nodes[0].context
-    executor = make_executor(nodes[0].executor_kind, context)
+    context = robots[0].context
+    executor = make_executor(robots[0].executor_kind, context)
+    nodes = [*robots, *([hub] if hub is not None else [])]
     for node in nodes:
         executor.add_node(node)
     try:
-        while rclpy.ok(context=context) and not all(finished_and_exiting(n) for n in nodes):
+        while rclpy.ok(context=context) and not all(finished_and_exiting(n) for n in robots):
             executor.spin_once(timeout_sec=period)
     finally:
         for node in nodes:
@@ -124,8 +184,9 @@ def main(argv: list[str] | None = None) -> int:
     rclpy.init(args=argv)
     nodes: list = []
     try:
-        nodes = make_nodes(args.ids, args.prefix)
-        spin_group(nodes)
+        robots, hub = make_nodes(args.ids, args.prefix)
+        nodes = [*robots, hub]
+        spin_group(robots, hub)
         return 0
     except ParameterError as error:
         print(f"predator_group_node: {error}", file=sys.stderr)

@@ -127,11 +127,18 @@ class PredatorNode(PredatorFaults, Node):
         self.attributes_pub = self.create_publisher(AttributeArray, t.attributes, PROTOCOL_QOS)
         self.action_pub = None  # created once the brain is ready: the world waits for it
         self.create_subscription(OccupancyGrid, t.map, self._on_map, MAP_QOS)
-        self.create_subscription(WorldState, t.world_state, self._on_state, PROTOCOL_QOS)
         self.create_subscription(Observation, t.observation(i), self._on_observation,
                                  PROTOCOL_QOS)
         if not self.expect_coordinator:  # else the coordinator relays them with the teams
             self._direct_sightings(True)
+        self._subscribe_common()
+
+    def _subscribe_common(self) -> None:
+        """The inputs every robot reads alike: the world state and the teams (with the
+        relayed sightings). Robots that share a process share these two subscriptions
+        (``predator_group_node``): each message is then taken once, not once a robot."""
+        t = self.topics
+        self.create_subscription(WorldState, t.world_state, self._on_state, PROTOCOL_QOS)
         self.create_subscription(TeamAssignmentArray, t.teams, self._on_teams, WATCHED_QOS,
                                  event_callbacks=self._watch_coordinator())
 
@@ -366,7 +373,8 @@ class PredatorNode(PredatorFaults, Node):
         team_of = next((e for e, m in sorted(self.teams.items()) if self.predator_id in m), -1)
         message = PredatorAction(header=self._header(), tick=tick,
                                  predator_id=self.predator_id, action=int(action),
-                                 has_target=target is not None, team_evader_id=team_of)
+                                 has_target=target is not None, team_evader_id=team_of,
+                                 partial_input=timed_out)
         if target is not None:
             message.target = to_cell(target, self.brain.grid.width)
         if self.action_pub is None:  # the world started without waiting for us

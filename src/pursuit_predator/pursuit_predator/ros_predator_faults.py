@@ -19,7 +19,7 @@ from pursuit_msgs.msg import SightingArray
 from rclpy.event_handler import SubscriptionEventCallbacks
 
 from pursuit_sim.protocol import BACK, LOST, Liveness
-from pursuit_sim.ros_interface import PROTOCOL_QOS
+from pursuit_sim.ros_interface import fan_in_qos
 
 COORDINATOR = 0  # the one sender of the teams inbox
 COORDINATOR_KEY = "coordinator"
@@ -65,7 +65,8 @@ class PredatorFaults:
         the writers' recent history (transient_local), this tick's sightings included."""
         if on and self._direct_sub is None:
             self._direct_sub = self.create_subscription(
-                SightingArray, self.topics.sightings, self._on_sightings, PROTOCOL_QOS)
+                SightingArray, self.topics.sightings, self._on_sightings,
+                fan_in_qos(self.expected_predators))
         elif not on and self._direct_sub is not None and self.expect_coordinator:
             self.destroy_subscription(self._direct_sub)
             self._direct_sub = None

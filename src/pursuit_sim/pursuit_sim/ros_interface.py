@@ -54,6 +54,20 @@ WATCHED_QOS = QoSProfile(depth=50, history=HistoryPolicy.KEEP_LAST,
                          liveliness=LivelinessPolicy.AUTOMATIC,
                          liveliness_lease_duration=Duration(seconds=LIVELINESS_LEASE),
                          deadline=Duration(seconds=DEADLINE))
+
+
+def fan_in_qos(writers: int) -> QoSProfile:
+    """PROTOCOL_QOS for a reader of a topic that every robot writes (sightings,
+    attributes). A keyless topic is one instance, so a KEEP_LAST reader's depth bounds
+    the samples of *all* writers together; past it the oldest unread ones are replaced.
+    Measured: with 200 robots and depth 50 the coordinator lost whole runs of robots'
+    sightings and attributes every tick, waited out its input timeout and formed teams
+    without them. Four per writer: this tick's and the next one's, twice over."""
+    return QoSProfile(depth=max(PROTOCOL_QOS.depth, 4 * writers), history=PROTOCOL_QOS.history,
+                      reliability=PROTOCOL_QOS.reliability,
+                      durability=PROTOCOL_QOS.durability)
+
+
 # Watchers that show the run to a person (the launcher's progress line) want the latest
 # sample only: depth 1, volatile. A reader with a deep reliable history would make the
 # monitor take (and deserialize) every state and every teams relay, which cost the

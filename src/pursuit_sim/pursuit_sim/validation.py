@@ -136,6 +136,9 @@ def check_teams(message, limits: Limits) -> str | None:
         return f"teams for tick {message.tick}: a robot in two teams"
     if len(message.sightings) > MAX_AGENTS:
         return f"teams for tick {message.tick} relay {len(message.sightings)} sightings"
+    missing = list(message.missing_inputs)
+    if len(missing) > limits.n_predators or not all(limits.predator(m) for m in missing):
+        return f"teams for tick {message.tick} list missing inputs {missing[:16]}"
     return None
 
 

@@ -70,8 +70,15 @@ class WorldNode(WorldFaults, Node):
         self.frame_id = declare_value(self, "frame_id", "map", "")
         self.markers_hz = declare_value(self, "markers_hz", 10.0, "RViz markers per second")
         self._markers_time = -1e9
+        # Robots grouped into processes (predator_group_node) read the world state through
+        # one subscription a process: the start waits for that many readers, not one a robot.
+        self.robots_per_process = declare_value(self, "robots_per_process", 1,
+                                                "robots a process (predator_group_node)")
         if self.offline_after < 1:
             raise ParameterError(f"parameter offline_after must be >= 1, got {self.offline_after}")
+        if self.robots_per_process < 1:
+            raise ParameterError(f"parameter robots_per_process must be >= 1, got "
+                                 f"{self.robots_per_process}")
         self.world = World(self.config)
         self.metrics = EpisodeMetrics.for_config(self.config)
         self.grid = self.world.grid
@@ -160,7 +167,8 @@ class WorldNode(WorldFaults, Node):
             return False
         if not self.expect_coordinator:
             return True
-        readers = self.config.n_predators + 1  # every robot and the coordinator
+        processes = -(-self.config.n_predators // self.robots_per_process)
+        readers = processes + 1  # every robot process and the coordinator
         return self.count_publishers(t.teams) >= 1 and \
             self.state_pub.get_subscription_count() >= readers
 
@@ -219,9 +227,12 @@ class WorldNode(WorldFaults, Node):
 
     def _publish_markers(self, stamp, force: bool = False) -> None:
         """RViz markers, at most ``markers_hz`` times a second (building them costs more
-        than the rest of the world's tick, and a viewer needs no more)."""
+        than the rest of the world's tick, and a viewer needs no more), and only while
+        someone reads them (RViz, the recorder): a viewer that joins later gets the
+        next redraw, a tenth of a second on; the final picture is always published."""
         now = self._now()
-        if not force and (self.markers_hz <= 0 or now - self._markers_time < 1.0 / self.markers_hz):
+        if not force and (self.markers_hz <= 0 or now - self._markers_time < 1.0 / self.markers_hz
+                          or self.marker_pub.get_subscription_count() == 0):
             return
         self._markers_time = now
         world = self.world
@@ -250,6 +261,8 @@ class WorldNode(WorldFaults, Node):
             self._drop(reason, f"action for tick {message.tick} from predator {topic_id}")
         else:
             self.marker_board.note_action(topic_id, message)
+            if message.partial_input:  # the robot's input timeout: a trajectory may differ
+                self._event("partial_input", topic_id)
         self._maybe_step()
 
     def _on_teams(self, message: TeamAssignmentArray) -> None:
@@ -263,6 +276,8 @@ class WorldNode(WorldFaults, Node):
             self._drop(reason, f"teams for tick {message.tick}")
         else:
             self.marker_board.note_teams(message)
+            if message.missing_inputs:  # the coordinator's input timeout
+                self._event("teams_without_inputs", [int(m) for m in message.missing_inputs])
         self._maybe_step()
 
     def _maybe_step(self) -> None:

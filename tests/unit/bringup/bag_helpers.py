@@ -81,7 +81,8 @@ class Builder:
             strategy="association", rule="a1 => b2", support=0.5, confidence=0.75,
             formed_tick=k) for e, m in log.teams[k].items()]
         return t["pursuit_msgs/msg/TeamAssignmentArray"](header=self.header(k), tick=k,
-                                                          teams=teams, sightings=[])
+                                                          teams=teams, sightings=[],
+                                                          missing_inputs=np.array([], dtype=U16))
 
     def capture(self, log: EpisodeLog, c: dict[str, Any]):
         w = log.width

@@ -67,7 +67,7 @@ def record(run: HeadlessEpisode, path: Path, ticks: int | None = None) -> Path:
                     t["pursuit_msgs/msg/PredatorAction"](
                         header=b.header(k), tick=k, predator_id=i,
                         action=step["actions"].get(i, 0), has_target=False,
-                        target=b.cell(0, log.width), team_evader_id=-1))
+                        target=b.cell(0, log.width), team_evader_id=-1, partial_input=False))
             put("teams", "pursuit_msgs/msg/TeamAssignmentArray", b.teams(log, k))
             for c in (c for c in log.captures if c["tick"] == k + 1):
                 put("captures", "pursuit_msgs/msg/CaptureEvent", b.capture(log, c))

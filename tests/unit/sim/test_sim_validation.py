@@ -62,7 +62,7 @@ def state(**kw):
 
 def test_good_messages_pass():
     assert check_action(action(), 1, LIM) is None
-    assert check_teams(NS(tick=3, teams=[team()], sightings=[]), LIM) is None
+    assert check_teams(NS(tick=3, teams=[team()], sightings=[], missing_inputs=[]), LIM) is None
     assert check_sightings(NS(tick=4, predator_id=2, sightings=[sighting()]), LIM) is None
     assert check_attributes(NS(predator_id=0, attributes=[attr()]), LIM) is None
     assert check_world_state(state(), LIM, "torus") is None
@@ -84,13 +84,21 @@ def test_bad_actions(bad):
     dict(confidence=math.inf), dict(support=1.5), dict(rule="x" * 300),
     dict(formed_tick=4)])
 def test_bad_teams(bad):
-    assert check_teams(NS(tick=3, teams=[team(**bad)], sightings=[]), LIM)
+    assert check_teams(NS(tick=3, teams=[team(**bad)], sightings=[], missing_inputs=[]), LIM)
 
 
 def test_teams_with_a_robot_in_two_teams_or_an_evader_twice():
     two = [team(), team(evader_id=1, members=[1])]
-    assert check_teams(NS(tick=3, teams=two, sightings=[]), LIM)
-    assert check_teams(NS(tick=3, teams=[team(), team(members=[2])], sightings=[]), LIM)
+    assert check_teams(NS(tick=3, teams=two, sightings=[], missing_inputs=[]), LIM)
+    assert check_teams(NS(tick=3, teams=[team(), team(members=[2])], sightings=[],
+                          missing_inputs=[]), LIM)
+
+
+@pytest.mark.parametrize("missing", [[LIM.n_predators], list(range(LIM.n_predators + 1))])
+def test_teams_listing_unknown_or_too_many_missing_inputs(missing):
+    assert check_teams(NS(tick=3, teams=[team()], sightings=[], missing_inputs=missing), LIM)
+    assert check_teams(NS(tick=3, teams=[team()], sightings=[], missing_inputs=[0, 1]),
+                       LIM) is None
 
 
 @pytest.mark.parametrize("bad", [
