@@ -15,6 +15,7 @@ from pursuit_msgs.msg import (
 )
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from ros_helpers import spin_until
 
 from pursuit_bringup.episode import HeadlessEpisode
@@ -88,3 +89,48 @@ def test_node_publishes_the_teams_the_core_forms(ros_context, executor, strategy
     finally:
         node.destroy_node()
         feeder.destroy_node()
+
+
+def _burst(ros_context, executor, n_predators: int, answering, input_timeout: float):
+    """Tick 0 of ``n_predators`` robots, the ``answering`` ones sending their (empty)
+    sightings and attributes in one burst before the coordinator spins; its teams."""
+    topics = Topics()
+    node = CoordinatorNode(context=ros_context, namespace="/pursuit", parameter_overrides=[
+        Parameter("n_predators", value=n_predators),
+        Parameter("input_timeout", value=input_timeout)])
+    feeder = Node("feeder", context=ros_context)
+    deep = QoSProfile(depth=4 * n_predators, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    state_pub = feeder.create_publisher(WorldState, topics.world_state, PROTOCOL_QOS)
+    sight_pub = feeder.create_publisher(SightingArray, topics.sightings, deep)
+    attr_pub = feeder.create_publisher(AttributeArray, topics.attributes, deep)
+    published: list[TeamAssignmentArray] = []
+    feeder.create_subscription(TeamAssignmentArray, topics.teams, published.append, PROTOCOL_QOS)
+    for n in (node, feeder):
+        executor.add_node(n)
+    try:
+        assert spin_until(executor, lambda: sight_pub.get_subscription_count() > 0
+                          and state_pub.get_subscription_count() > 0, 10.0)
+        state_pub.publish(WorldState(tick=0, width=8, height=8, topology="torus", predators=[
+            PredatorState(id=i, online=True) for i in range(n_predators)],
+            evaders=[EvaderState(id=0, type=1)]))
+        for i in answering:
+            sight_pub.publish(SightingArray(tick=0, predator_id=i))
+            attr_pub.publish(AttributeArray(tick=0, predator_id=i))
+        assert spin_until(executor, lambda: bool(published), 10.0), "no teams for tick 0"
+        return published[0], dict(node.dropped)
+    finally:
+        node.destroy_node()
+        feeder.destroy_node()
+
+
+def test_a_burst_from_every_robot_of_a_large_team_loses_nothing(ros_context, executor):
+    """All 150 robots' sightings and attributes queued at once (more than the protocol's
+    depth of 50): every one is read, no timeout, no input missing."""
+    teams, dropped = _burst(ros_context, executor, 150, range(150), input_timeout=30.0)
+    assert list(teams.missing_inputs) == [] and dropped == {}
+
+
+def test_teams_formed_at_the_timeout_name_the_robots_they_lack(ros_context, executor):
+    teams, _ = _burst(ros_context, executor, 3, [0, 2], input_timeout=0.3)
+    assert list(teams.missing_inputs) == [1]
