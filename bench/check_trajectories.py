@@ -23,7 +23,7 @@ import hashlib
 import json
 import sys
 import time
-from dataclasses import replace
+from dataclasses import fields, replace
 from pathlib import Path
 
 from pursuit_bringup.episode import HeadlessEpisode
@@ -75,7 +75,8 @@ class HashingTrace(list):
 def exact(record) -> str:
     """A dataclass record with its floats as exact hex (a numpy float64 and a Python
     float of the same value are the same here: only the value crosses the protocol)."""
-    values = [float(v).hex() if isinstance(v, float) else repr(v) for v in vars(record).values()]
+    values = [float(v).hex() if isinstance(v, float) else repr(v)
+              for v in (getattr(record, f.name) for f in fields(record))]
     return f"{type(record).__name__}({', '.join(values)})"
 
 

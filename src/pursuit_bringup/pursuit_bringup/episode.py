@@ -74,7 +74,9 @@ class HeadlessEpisode:
         self.world = World(config.world)
         self.metrics = EpisodeMetrics.for_config(config.world)
         grid = self.world.grid
-        context = MapContext.build(grid, config.predator)
+        # The robots' sight table is the world's (same radius and rule): a 128 x 128 map
+        # has 16,384 frozensets in one, which every full garbage collection walks.
+        context = MapContext.build(grid, config.predator, self.world.sight)
         weights = config.world.weights
         if motion is None and config.motion != "greedy":
             policy = load_motion_policy(config.motion, config.policy_file)
@@ -110,7 +112,9 @@ class HeadlessEpisode:
         for i in online:
             own[i] = self.brains[i].observe(tick, cells, observations[i])
             for a in self.brains[i].attributes(tick):
-                attributes[(a.predator_id, a.evader_id)] = PredatorAttributes(**vars(a))
+                attributes[(a.predator_id, a.evader_id)] = PredatorAttributes(
+                    a.predator_id, a.evader_id, a.force, a.cab, a.eli, a.path_length, a.cost,
+                    a.busy)
         everything = [s for i in online for s in own[i]]
         self.registry.merge(reports_from(everything, world.grid.width))
         self.teams = self.coordinator.step(tick, self.registry.infos(), attributes, online)

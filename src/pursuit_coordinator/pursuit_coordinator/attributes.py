@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)  # slotted: one per robot and evader, every tick
 class PredatorAttributes:
     """What predator `predator_id` broadcasts about evader `evader_id` (spec section 3).
 
@@ -60,7 +60,7 @@ class Team:
     formed_tick: int
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)  # slotted: one per pooled robot and waiting evader
 class PairFeatures:
     """The six attribute values of one transaction of D_Ej, before discretisation.
 

@@ -32,9 +32,12 @@ from pursuit_sim.grid import UNREACHABLE, Grid
 from .params import PredatorParams
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class RobotAttributes:
-    """One robot's attributes for one evader (one row of the coordinator's D_Ej)."""
+    """One robot's attributes for one evader (one row of the coordinator's D_Ej).
+
+    Slotted: a 512-robot tick makes some 55,000 of them, and without a ``__dict__``
+    each is one object for the garbage collector instead of two."""
 
     predator_id: int
     evader_id: int

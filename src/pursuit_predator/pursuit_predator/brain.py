@@ -89,8 +89,13 @@ class MapContext:
     model: AttributeModel
 
     @classmethod
-    def build(cls, grid: Grid, params: PredatorParams) -> MapContext:
-        sight = SightTable(grid, params.radius, params.sight_through_obstacles)
+    def build(cls, grid: Grid, params: PredatorParams,
+              sight: SightTable | None = None) -> MapContext:
+        """``sight``: a table to share (the world's), used when it is the same one."""
+        same = (sight is not None and sight.grid is grid and sight.radius == params.radius
+                and sight.through_obstacles == params.sight_through_obstacles)
+        if not same:
+            sight = SightTable(grid, params.radius, params.sight_through_obstacles)
         return cls(grid, params, sight, SightIndex(sight), AttributeModel(grid, params))
 
 

@@ -232,8 +232,11 @@ class Grid:
 
     @cached_property
     def distance_rows(self) -> DistanceRows:
-        """Path-length rows as Python lists (``rows[a][b]``), for scalar look-ups in hot
-        loops: indexing a list of ints is several times cheaper than a numpy element.
+        """Path-length rows as tuples of ints (``rows[a][b]``), for scalar look-ups in
+        hot loops: indexing a tuple of ints is several times cheaper than a numpy
+        element. Tuples, not lists: the garbage collector stops tracking a tuple of ints,
+        but traverses every list on each full collection (at 128 x 128 a few thousand
+        cached rows are tens of millions of references: a third of a tick went there).
 
         Small maps get every row up front (one BFS call); large ones compute each row on
         first use and keep at most ``ROW_BUDGET`` entries, since the full table of a
@@ -241,7 +244,7 @@ class Grid:
         """
         rows = DistanceRows(self)
         if self.n_cells <= EAGER_CELLS:
-            rows.update(enumerate(self.distance_table.tolist()))
+            rows.update(enumerate(map(tuple, self.distance_table.tolist())))
         return rows
 
     @cached_property
@@ -288,7 +291,7 @@ class Grid:
 
 
 class DistanceRows(dict):
-    """cell -> list of path lengths from it, a BFS row computed on first look-up.
+    """cell -> tuple of path lengths from it, a BFS row computed on first look-up.
 
     A dict with ``__missing__`` so a hit costs one C-level look-up, like the list of
     lists it replaces. Past ``ROW_BUDGET`` entries it drops every row and starts again
@@ -300,10 +303,10 @@ class DistanceRows(dict):
         self._grid = grid
         self._max_rows = max(1, ROW_BUDGET // max(1, grid.n_cells))
 
-    def __missing__(self, cell: int) -> list[int]:
+    def __missing__(self, cell: int) -> tuple[int, ...]:
         if len(self) >= self._max_rows:
             self.clear()
-        row = self._grid.distance_row(int(cell)).tolist()
+        row = tuple(self._grid.distance_row(int(cell)).tolist())
         self[cell] = row
         return row
 

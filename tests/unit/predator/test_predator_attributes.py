@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import fields
 
 import numpy as np
 import pytest
@@ -160,4 +161,4 @@ def test_for_evaders_gives_for_evader_bit_for_bit(seed, topology, bound):
 
 def _exact(attributes):
     return tuple(float(v).hex() if isinstance(v, float) else (type(v), v)
-                 for v in vars(attributes).values())
+                 for v in (getattr(attributes, f.name) for f in fields(attributes)))

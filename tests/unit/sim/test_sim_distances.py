@@ -46,7 +46,7 @@ def test_rows_table_and_diameter_match_the_undirected_reference(seed, width, hei
     assert (grid.distance_table == table).all()
     lazy = DistanceRows(grid)
     for cell in range(grid.n_cells):
-        assert lazy[cell] == table[cell].tolist()
+        assert lazy[cell] == tuple(table[cell].tolist())
     moves = np.where(grid.blocked_flat[:, None], -1, grid._move_table[:, 1:])
     expected = _reference_diameter(grid, table)
     assert grid.diameter == expected
@@ -62,7 +62,7 @@ def test_a_large_map_uses_rows_on_demand_within_the_budget(monkeypatch):
     cells = [int(c) for c in grid.free_cells[:10]]
     reference = {c: _undirected_table_row(grid, c) for c in cells}
     for c in cells:
-        assert rows[c] == reference[c]
+        assert list(rows[c]) == reference[c]
         assert len(rows) <= 3
     assert grid.distance(cells[0], cells[1]) == reference[cells[0]][cells[1]]
 
