@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import TypeVar
 
 from pursuit_sim.capture_probability import DEFAULT_WEIGHTS, CaptureWeights
 from pursuit_sim.grid import Grid
@@ -28,7 +29,7 @@ from pursuit_sim.perception import SightTable
 from .attributes import AttributeModel, RobotAttributes
 from .expectation import ExpectationMap, SightIndex, search_action
 from .forecast import forecast_all
-from .greedy import capturing_step, split_occupied, step_towards
+from .greedy import CaptureIndex, capturing_step, split_occupied, step_towards
 from .intercept import FlightTracker, plan_intercepts
 from .last_call import LastCall
 from .memory import Sighting, SightingMemory
@@ -38,6 +39,7 @@ from .qlearning.situation import TeamSituation, free_sides, member_view
 from .targets import assign_all_targets
 
 Teams = Mapping[int, Sequence[int]]
+T = TypeVar("T")
 _LAST_POSES: LastCall[dict[int, int]] = LastCall()
 
 
@@ -53,10 +55,18 @@ class TeamPlan:
         self._targets = targets
         self._computed: dict[int, int] | None = None
 
+        self._once: dict[str, object] = {}
+
     def targets(self) -> dict[int, int]:
         if self._computed is None:
             self._computed, self._targets = self._targets(), None
         return self._computed
+
+    def once(self, name: str, compute: Callable[[], T]) -> T:
+        """A further value of the same inputs, computed by the first robot asking."""
+        if name not in self._once:
+            self._once[name] = compute()
+        return self._once[name]  # type: ignore[return-value]
 
 
 _LAST_PLAN: LastCall[TeamPlan] = LastCall()
@@ -123,6 +133,7 @@ class PredatorBrain:
         self._captured: dict[int, int] = {}  # evader id -> latest capture tick
         self.flights = FlightTracker(grid)
         self._committed: dict[int, tuple[int, int]] = {}  # pid -> (evader, heading)
+        self._plan: TeamPlan | None = None  # the last decide's (shared) team plan
 
     # -- inputs --------------------------------------------------------------------------
     @property
@@ -172,7 +183,7 @@ class PredatorBrain:
         """(action, target cell) for this tick; target None while searching."""
         self._update_team(tick, teams)
         known = self.memory.known()
-        plan = self._team_plan(tick, teams, known)
+        plan = self._plan = self._team_plan(tick, teams, known)
         forecasts, self._committed = plan.forecasts, plan.commits
         in_team = self.team is not None and self.team in self.memory
         every_team = self.motion is not None and self.motion.learning and not self.motion.shared
@@ -249,9 +260,16 @@ class PredatorBrain:
         """The capture-completing step of robot ``pid`` (``capture_step``), if any."""
         if not self.params.capture_step:
             return None
-        others = {c for p, c in self.predator_cells.items() if p != pid}
-        seen = [(forecasts[s.evader_id], s.evader_type) for s in known if s.tick == tick]
-        return capturing_step(self.grid, self.predator_cells[pid], seen, others, avoid)
+        cells = self.predator_cells
+
+        def seen() -> list[tuple[int, int]]:
+            return [(forecasts[s.evader_id], s.evader_type) for s in known if s.tick == tick]
+        if self._plan is not None and self._plan.forecasts is forecasts:  # this tick's plan
+            index = self._plan.once("capture_index",
+                                    lambda: CaptureIndex(self.grid, seen(), cells.values()))
+            return index.step(cells[pid], avoid)
+        others = {c for p, c in cells.items() if p != pid}
+        return capturing_step(self.grid, cells[pid], seen(), others, avoid)
 
     def _team_moves(self, tick: int, teams: Teams, known: Sequence[Sighting],
                     forecasts: Mapping[int, int], targets: Mapping[int, int],

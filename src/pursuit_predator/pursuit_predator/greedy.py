@@ -13,7 +13,7 @@ single move completes a capture of any evader at its forecast cell.
 
 from __future__ import annotations
 
-from collections.abc import Collection, Mapping
+from collections.abc import Collection, Mapping, Sequence
 
 from pursuit_sim.grid import ACTIONS, STAY, Grid
 
@@ -72,3 +72,46 @@ def capturing_step(grid: Grid, cell: int, evaders: Collection[tuple[int, int]],
             if len(held) + 1 >= kind or len(held) + 1 == len(sides):
                 return action
     return None
+
+
+class CaptureIndex:
+    """``capturing_step`` for every robot of a tick at once: which evader each free
+    side cell would complete.
+
+    ``capturing_step`` scans every evader for every robot (some 100 x 300 a tick at
+    512 robots). Its answer depends on the robot only through its cell: a robot on a
+    side of an evader skips it, so for the evaders it does consider its own cell is
+    no side, and "held" and "not another predator's cell" read the same for every
+    robot (given ``predator_cells``, all of them). So the sides that complete a capture
+    are indexed once, side cell -> evader ranks, and a robot looks up its four moves.
+    """
+
+    def __init__(self, grid: Grid, evaders: Sequence[tuple[int, int]],
+                 predator_cells: Collection[int]):
+        self.grid = grid
+        occupied = set(predator_cells)
+        self.sides: list[tuple[int, ...]] = []
+        self.completes: dict[int, list[int]] = {}  # free side cell -> evader ranks, ascending
+        for rank, (c_hat, kind) in enumerate(evaders):
+            sides = grid.neighbours(c_hat)
+            self.sides.append(sides)
+            held = sum(1 for s in sides if s in occupied)
+            if held + 1 >= kind or held + 1 == len(sides):
+                for s in sides:
+                    if s not in occupied:
+                        self.completes.setdefault(s, []).append(rank)
+
+    def step(self, cell: int, hard: Collection[int] = ()) -> int | None:
+        """``capturing_step(grid, cell, evaders, others, hard)`` for a robot on ``cell``
+        (``others``: every other robot's cell, as in the index)."""
+        best: tuple[int, int] | None = None  # (evader rank, action)
+        for action in ACTIONS[1:]:
+            target = self.grid.target(cell, action)
+            if target < 0 or target in hard:
+                continue
+            for rank in self.completes.get(target, ()):
+                if cell not in self.sides[rank]:
+                    if best is None or rank < best[0]:
+                        best = (rank, action)
+                    break
+        return None if best is None else best[1]

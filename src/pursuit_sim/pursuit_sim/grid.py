@@ -213,8 +213,9 @@ class Grid:
         position[order] = np.arange(order.size)
         parent_at = position[pred[order[1:]]]  # non-decreasing (queue order)
         bounds = [0, 1]  # level L holds order[bounds[L]:bounds[L + 1]]
+        first_child_of = parent_at.searchsorted  # the method: no wrapper call per level
         while bounds[-1] < order.size:
-            bounds.append(1 + int(np.searchsorted(parent_at, bounds[-1], side="left")))
+            bounds.append(1 + int(first_child_of(bounds[-1])))
         sizes = np.diff(bounds)
         row[order] = np.repeat(np.arange(sizes.size, dtype=np.int32), sizes)
         return row

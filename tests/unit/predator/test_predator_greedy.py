@@ -64,3 +64,26 @@ def test_soft_cells_lose_ties_but_are_not_avoided(scene):
 def test_split_occupied_follows_the_id_order_rule():
     hard, soft = split_occupied(3, {1: 10, 3: 11, 5: 12}, evader_cells=[13])
     assert hard == {12, 13} and soft == {10}
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_capture_index_gives_capturing_step_for_every_robot(seed):
+    """The shared index against the scalar reference on random crowded scenes."""
+    from pursuit_predator.greedy import CaptureIndex, capturing_step
+    from pursuit_sim.config import WorldConfig
+    from pursuit_sim.world import World
+
+    grid = World(WorldConfig(seed=seed, width=16, height=12, obstacle_ratio=0.2)).grid
+    rng = np.random.default_rng(seed)
+    free = grid.free_cells
+    for _ in range(20):
+        cells = rng.choice(free, size=40, replace=False).tolist()
+        evaders = [(int(c), int(rng.integers(1, 5)))
+                   for c in rng.choice(free, size=int(rng.integers(0, 12)))]
+        index = CaptureIndex(grid, evaders, cells)
+        ahead = {c for c, _ in evaders}
+        for i, cell in enumerate(cells):
+            others = set(cells[:i] + cells[i + 1:])
+            for hard in (set(), ahead | others):
+                want = capturing_step(grid, cell, evaders, others, hard)
+                assert index.step(cell, hard) == want
