@@ -101,12 +101,17 @@ def sweep(counts: list[int], groups: list[tuple[int, int, dict]], seed: int,
                      "ros_ticks_per_s": round(ros["ticks"] / ros["wall_seconds"], 1),
                      "headless_ticks_per_s": round(base["ticks"] / base["wall_seconds"], 1),
                      "missed_actions": ros["missed_actions"],
+                     # waits that ran out (the coordinator's, a robot's): a reason a
+                     # trajectory can leave the headless one without a missed action
+                     "partial_inputs": sum(ros["faults"].get(k, 0) for k in (
+                         "teams_without_inputs", "partial_input")),
                      "same_trajectory": ros["trajectory_sha256"] == base["trajectory_sha256"]})
         r = rows[-1]
         print(f"  {n:4d} robots, {per:3d} per process ({r['processes']:3d} processes), "
               f"{r['map']}, {r['evaders']} evaders: ROS {r['ros_ticks_per_s']:7.1f} ticks/s, "
               f"headless {r['headless_ticks_per_s']:7.1f} ({r['ticks']} ticks, missed "
-              f"actions {r['missed_actions']}, same trajectory: {r['same_trajectory']})",
+              f"actions {r['missed_actions']}, partial inputs {r['partial_inputs']}, same "
+              f"trajectory: {r['same_trajectory']})",
               flush=True)
     return {"bench": "ros_ticks_sweep", "seed": seed, "max_ticks": max_ticks, "results": rows}
 
