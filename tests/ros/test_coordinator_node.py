@@ -51,6 +51,23 @@ def messages_of(record, config: RunConfig, width: int):
     return state, sightings, attributes
 
 
+def coordinator_and_feeder(ros_context, executor, parameters, robot_qos):
+    """A coordinator node and a feeder node that plays the world and the robots (its
+    robot-side writers with ``robot_qos``) and collects the published teams."""
+    topics = Topics()
+    node = CoordinatorNode(context=ros_context, namespace="/pursuit",
+                           parameter_overrides=parameters)
+    feeder = Node("feeder", context=ros_context)
+    state_pub = feeder.create_publisher(WorldState, topics.world_state, PROTOCOL_QOS)
+    sight_pub = feeder.create_publisher(SightingArray, topics.sightings, robot_qos)
+    attr_pub = feeder.create_publisher(AttributeArray, topics.attributes, robot_qos)
+    published: list[TeamAssignmentArray] = []
+    feeder.create_subscription(TeamAssignmentArray, topics.teams, published.append, PROTOCOL_QOS)
+    for n in (node, feeder):
+        executor.add_node(n)
+    return node, feeder, state_pub, sight_pub, attr_pub, published
+
+
 @pytest.mark.parametrize("strategy", ["association", "cbr"])
 def test_node_publishes_the_teams_the_core_forms(ros_context, executor, strategy):
     config = RunConfig().with_world(seed=2, max_ticks=400)
@@ -59,16 +76,9 @@ def test_node_publishes_the_teams_the_core_forms(ros_context, executor, strategy
     episode, trace = recorded_ticks(config, 60)
     assert any(record["teams"] for record in trace), "the recording must contain teams"
     topics = Topics()
-    node = CoordinatorNode(context=ros_context, namespace="/pursuit", parameter_overrides=[
-        Parameter("seed", value=config.seed), Parameter("strategy", value=strategy)])
-    feeder = Node("feeder", context=ros_context)
-    state_pub = feeder.create_publisher(WorldState, topics.world_state, PROTOCOL_QOS)
-    sight_pub = feeder.create_publisher(SightingArray, topics.sightings, PROTOCOL_QOS)
-    attr_pub = feeder.create_publisher(AttributeArray, topics.attributes, PROTOCOL_QOS)
-    published: list[TeamAssignmentArray] = []
-    feeder.create_subscription(TeamAssignmentArray, topics.teams, published.append, PROTOCOL_QOS)
-    for n in (node, feeder):
-        executor.add_node(n)
+    node, feeder, state_pub, sight_pub, attr_pub, published = coordinator_and_feeder(
+        ros_context, executor, [Parameter("seed", value=config.seed),
+                                Parameter("strategy", value=strategy)], PROTOCOL_QOS)
     try:
         assert spin_until(executor, lambda: node.count_publishers(topics.attributes) > 0
                           and state_pub.get_subscription_count() > 0, 10.0)
@@ -94,20 +104,11 @@ def test_node_publishes_the_teams_the_core_forms(ros_context, executor, strategy
 def _burst(ros_context, executor, n_predators: int, answering, input_timeout: float):
     """Tick 0 of ``n_predators`` robots, the ``answering`` ones sending their (empty)
     sightings and attributes in one burst before the coordinator spins; its teams."""
-    topics = Topics()
-    node = CoordinatorNode(context=ros_context, namespace="/pursuit", parameter_overrides=[
-        Parameter("n_predators", value=n_predators),
-        Parameter("input_timeout", value=input_timeout)])
-    feeder = Node("feeder", context=ros_context)
     deep = QoSProfile(depth=4 * n_predators, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    state_pub = feeder.create_publisher(WorldState, topics.world_state, PROTOCOL_QOS)
-    sight_pub = feeder.create_publisher(SightingArray, topics.sightings, deep)
-    attr_pub = feeder.create_publisher(AttributeArray, topics.attributes, deep)
-    published: list[TeamAssignmentArray] = []
-    feeder.create_subscription(TeamAssignmentArray, topics.teams, published.append, PROTOCOL_QOS)
-    for n in (node, feeder):
-        executor.add_node(n)
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)  # one writer for all
+    node, feeder, state_pub, sight_pub, attr_pub, published = coordinator_and_feeder(
+        ros_context, executor, [Parameter("n_predators", value=n_predators),
+                                Parameter("input_timeout", value=input_timeout)], deep)
     try:
         assert spin_until(executor, lambda: sight_pub.get_subscription_count() > 0
                           and state_pub.get_subscription_count() > 0, 10.0)
