@@ -53,7 +53,7 @@ class TimedEpisode(HeadlessEpisode):
         self._wrap(self.coordinator, "step", "teams")
         self._wrap(self.world, "step", "world")
         for brain in self.brains:
-            for name, part in (("observe", "sense"), ("attributes", "sense"),
+            for name, part in (("observe", "sense"), ("attribute_columns", "sense"),
                                ("merge_sightings", "decide"), ("decide", "decide")):
                 self._wrap(brain, name, part)
 

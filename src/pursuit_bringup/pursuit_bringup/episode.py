@@ -19,7 +19,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-from pursuit_coordinator.attributes import PredatorAttributes, Team
+from pursuit_coordinator.attribute_table import AttributeTable
+from pursuit_coordinator.attributes import Team
 from pursuit_coordinator.coordinator import Coordinator
 from pursuit_coordinator.evaders import EvaderRegistry, EvaderReport, coordinator_rng
 from pursuit_predator.brain import MapContext, PredatorBrain
@@ -108,13 +109,13 @@ class HeadlessEpisode:
         cells = world.predator_cells
         observations = [world.observe(i) for i in range(len(self.brains))]
         own: dict[int, list[Sighting]] = {}
-        attributes: dict[tuple[int, int], PredatorAttributes] = {}
+        columns = []
         for i in online:
             own[i] = self.brains[i].observe(tick, cells, observations[i])
-            for a in self.brains[i].attributes(tick):
-                attributes[(a.predator_id, a.evader_id)] = PredatorAttributes(
-                    a.predator_id, a.evader_id, a.force, a.cab, a.eli, a.path_length, a.cost,
-                    a.busy)
+            columns.append(self.brains[i].attribute_columns(tick))
+        # The robots' columns as they are: the coordinator builds the few records it
+        # reads (the same values the ROS node copies from each message).
+        attributes = AttributeTable(columns)
         everything = [s for i in online for s in own[i]]
         self.registry.merge(reports_from(everything, world.grid.width))
         self.teams = self.coordinator.step(tick, self.registry.infos(), attributes, online)

@@ -146,13 +146,23 @@ class AttributeModel:
 
     def for_evaders(self, predator_id: int, robot_cell: int, evaders: Sequence[tuple[int, int]],
                     busy: bool, penalties: float) -> list[RobotAttributes]:
-        """``for_evader`` for every (evader id, cell) in ``evaders``, as numpy over the
-        evaders (a robot remembers about 100 at 128 x 128). Each value is computed by
-        the same IEEE operations in the same order, so the floats are identical; the
-        clips are written as Python's ``min``/``max`` decide (the first argument
-        unless the second is strictly beyond it)."""
+        """``for_evader`` for every (evader id, cell) in ``evaders``: the records of
+        ``columns_for_evaders``, so both give the same values."""
+        return self.columns_for_evaders(predator_id, robot_cell, evaders, busy,
+                                        penalties).records()
+
+    def columns_for_evaders(self, predator_id: int, robot_cell: int,
+                            evaders: Sequence[tuple[int, int]], busy: bool,
+                            penalties: float) -> AttributeColumns:
+        """The attributes for every (evader id, cell) in ``evaders`` as columns, numpy
+        over the evaders (a robot remembers about 100 at 128 x 128). Each value is
+        computed by the same IEEE operations in the same order as ``for_evader``, so the
+        floats are identical; the clips are written as Python's ``min``/``max`` decide
+        (the first argument unless the second is strictly beyond it). Columns, not
+        records: a 512-robot tick has 55,000 of them, and a caller that reads only a
+        few (the headless coordinator) need not build and collect the rest."""
         if not evaders:
-            return []
+            return AttributeColumns(predator_id, busy, [], [], [], [], [], [])
         p, rows = self.params, self.grid.distance_rows
         ids = [e for e, _ in evaders]
         cells = np.array([c for _, c in evaders], dtype=np.int64)
@@ -166,9 +176,29 @@ class AttributeModel:
         steps = np.where(reachable, path, self.diameter)
         cost = p.step_cost * steps + p.comm_cost + penalties
         forces = self.field.forces(robot_cell, cells)
-        return [RobotAttributes(predator_id, e, f, c, el, int(n), co, busy)
-                for e, f, c, el, n, co in zip(ids, forces, cab.tolist(), eli.tolist(), paths,
-                                              cost.tolist(), strict=True)]
+        return AttributeColumns(predator_id, busy, ids, forces, cab.tolist(), eli.tolist(),
+                                [int(n) for n in paths], cost.tolist())
+
+
+@dataclass(frozen=True, slots=True)
+class AttributeColumns:
+    """One robot's attributes for its remembered evaders, one list per field (same
+    order as ``evader_ids``); ``records()`` gives the RobotAttributes."""
+
+    predator_id: int
+    busy: bool
+    evader_ids: list[int]
+    force: list[float]
+    cab: list[float]
+    eli: list[float]
+    path_length: list[int]
+    cost: list[float]
+
+    def records(self) -> list[RobotAttributes]:
+        pid, busy = self.predator_id, self.busy
+        return [RobotAttributes(pid, e, f, c, el, n, co, busy)
+                for e, f, c, el, n, co in zip(self.evader_ids, self.force, self.cab, self.eli,
+                                              self.path_length, self.cost, strict=True)]
 
 
 def _clip01(x: np.ndarray) -> np.ndarray:

@@ -26,7 +26,7 @@ from pursuit_sim.capture_probability import DEFAULT_WEIGHTS, CaptureWeights
 from pursuit_sim.grid import Grid
 from pursuit_sim.perception import SightTable
 
-from .attributes import AttributeModel, RobotAttributes
+from .attributes import AttributeColumns, AttributeModel, RobotAttributes
 from .expectation import ExpectationMap, SightIndex, search_action
 from .forecast import forecast_all
 from .greedy import CaptureIndex, capturing_step, split_occupied, step_towards
@@ -174,10 +174,15 @@ class PredatorBrain:
     def attributes(self, tick: int) -> list[RobotAttributes]:
         """Attributes for every remembered evader, by evader id (``tick`` is the
         protocol's; busy is the membership of the last ``decide``)."""
+        return self.attribute_columns(tick).records()
+
+    def attribute_columns(self, tick: int) -> AttributeColumns:
+        """The same attributes as columns (``attributes`` is their records), for a
+        caller in this process that reads only some of them."""
         del tick
         evaders = [(s.evader_id, s.cell) for s in self.memory.known()]
-        return self.context.model.for_evaders(self.predator_id, self.cell, evaders, self.busy,
-                                              self.penalties)
+        return self.context.model.columns_for_evaders(self.predator_id, self.cell, evaders,
+                                                      self.busy, self.penalties)
 
     def decide(self, tick: int, teams: Teams) -> tuple[int, int | None]:
         """(action, target cell) for this tick; target None while searching."""

@@ -1,0 +1,77 @@
+"""The tick's attribute records as a read-only mapping over per-robot columns.
+
+The coordinator reads attributes by key, ``(predator id, evader id)``, and only for
+the waiting evaders and the available robots. In one process (the headless runner)
+the robots' columns can be handed over as they are: a record is built when it is read,
+instead of 55,000 records a tick at 512 robots being built, copied and collected.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping, Sequence
+from typing import Protocol
+
+from .attributes import PredatorAttributes
+
+
+class Columns(Protocol):
+    """One robot's attributes, one list per field (``AttributeColumns`` of the robot)."""
+
+    predator_id: int
+    busy: bool
+    evader_ids: Sequence[int]
+    force: Sequence[float]
+    cab: Sequence[float]
+    eli: Sequence[float]
+    path_length: Sequence[int]
+    cost: Sequence[float]
+
+
+class AttributeTable(Mapping[tuple[int, int], PredatorAttributes]):
+    """``(predator id, evader id) -> PredatorAttributes``, the same records (and, when
+    iterated, the same order: robots as given, each robot's evaders in its order) as
+    a dict filled from each robot's records in turn."""
+
+    def __init__(self, columns: Sequence[Columns]):
+        self._robots: dict[int, Columns] = {}
+        for c in columns:
+            if c.predator_id in self._robots:
+                raise ValueError(f"predator {c.predator_id} has two sets of columns")
+            self._robots[c.predator_id] = c
+        self._index: dict[int, dict[int, int]] = {}  # built per robot on first read
+
+    def _position(self, key: tuple[int, int]) -> tuple[Columns, int] | None:
+        pid, eid = key
+        robot = self._robots.get(pid)
+        if robot is None:
+            return None
+        index = self._index.get(pid)
+        if index is None:
+            index = self._index[pid] = {e: k for k, e in enumerate(robot.evader_ids)}
+        k = index.get(eid)
+        return None if k is None else (robot, k)
+
+    def get(self, key, default=None):
+        found = self._position(key)
+        if found is None:
+            return default
+        c, k = found
+        return PredatorAttributes(c.predator_id, c.evader_ids[k], c.force[k], c.cab[k],
+                                  c.eli[k], c.path_length[k], c.cost[k], c.busy)
+
+    def __getitem__(self, key: tuple[int, int]) -> PredatorAttributes:
+        record = self.get(key)
+        if record is None:
+            raise KeyError(key)
+        return record
+
+    def __contains__(self, key) -> bool:
+        return self._position(key) is not None
+
+    def __iter__(self) -> Iterator[tuple[int, int]]:
+        for pid, c in self._robots.items():
+            for eid in c.evader_ids:
+                yield pid, eid
+
+    def __len__(self) -> int:
+        return sum(len(c.evader_ids) for c in self._robots.values())
