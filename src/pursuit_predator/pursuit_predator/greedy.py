@@ -25,7 +25,9 @@ def step_towards(grid: Grid, cell: int, goal: int, hard: Collection[int] = (),
     Ranking: path distance of the reached cell, then not in ``soft``, then the lowest
     action number (so every robot computes the same step).
     """
-    row = grid.distance_rows[goal]  # lengths to goal (symmetric): one row per goal
+    # Lengths to goal (symmetric), searched only around it: goals (a team's targets, a
+    # searching robot's richest cell) change from tick to tick.
+    row = grid.near_rows[goal]
     best_action = STAY
     best_key = (row[cell], cell in soft)
     for action in ACTIONS[1:]:

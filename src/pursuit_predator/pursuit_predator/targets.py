@@ -107,7 +107,9 @@ def preference_lists(grid: Grid, member_cells: Sequence[int], targets: Sequence[
     """Per member: its min-total-path-length target first, then the rest by distance;
     an empty list for a member the assignment leaves over. Targets in ``held`` cost
     ``HELD_PENALTY`` extra (so they come after every open target)."""
-    rows = grid.distance_rows  # read from the targets' rows (symmetric: few targets)
+    # From the targets (symmetric lengths): they move with the evader, so each tick
+    # brings new ones, and a near row searches only as far as the members.
+    rows = grid.near_rows
     cost = np.array([[rows[t][m] + (HELD_PENALTY if t in held else 0) for t in targets]
                      for m in member_cells], dtype=np.float64)
     rows_idx, cols_idx = linear_sum_assignment(cost)
@@ -127,7 +129,7 @@ def nearest_target(grid: Grid, cell: int, targets: Sequence[int],
                    held: Collection[int] = ()) -> int:
     """The open target nearest ``cell`` by path (ties: lower cell index); a held one
     only when every target is held."""
-    rows = grid.distance_rows
+    rows = grid.near_rows
     return min(targets, key=lambda t: (t in held, rows[t][cell], t))
 
 

@@ -118,9 +118,10 @@ def _score_cells(grid: Grid, cells: Sequence[int], evader_type: int, preds: Sequ
     would dominate at that size.
     """
     l1, l2, l3, l4 = weights.l1, weights.l2, weights.l3, weights.l4
-    # Rows of the candidate cells (lengths are symmetric): cells near the evader, reused
-    # as it moves, rather than a row per predator cell to compute on a large map.
-    table = grid.distance_rows
+    # From the candidate cells (lengths are symmetric): cells next to the evader, new
+    # ones as it moves, and the predators it perceives are near, so a near row searches
+    # only as far as they are (``near_rows.py``) instead of a whole row per cell.
+    table = grid.near_rows
     k = len(preds)
     memo = _bearing_memo(grid)
     n_cells = grid.n_cells

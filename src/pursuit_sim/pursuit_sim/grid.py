@@ -249,6 +249,14 @@ class Grid:
         return rows
 
     @cached_property
+    def near_rows(self):
+        """Path lengths from a source to cells near it (``near_rows[a][b]``, the same
+        numbers as ``distance_rows``): a search only as far as the look-ups need, for
+        sources that change every tick (``near_rows.py``)."""
+        from .near_rows import NearRows  # it imports this module
+        return NearRows(self)
+
+    @cached_property
     def diameter(self) -> int:
         """The longest shortest path between two connected free cells (0 if none).
 
