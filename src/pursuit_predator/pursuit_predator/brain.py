@@ -29,7 +29,7 @@ from pursuit_sim.perception import SightTable
 from .attributes import AttributeColumns, AttributeModel, RobotAttributes
 from .expectation import ExpectationMap, SightIndex, search_action
 from .forecast import forecast_all
-from .greedy import CaptureIndex, capturing_step, split_occupied, step_towards
+from .greedy import CaptureIndex, PoseOrder, capturing_step, split_occupied, step_towards
 from .intercept import FlightTracker, plan_intercepts
 from .last_call import LastCall
 from .memory import Sighting, SightingMemory
@@ -201,8 +201,7 @@ class PredatorBrain:
             return self._search(tick, known), None
         if self.predator_id in moves:
             return moves[self.predator_id], target
-        ahead = [forecasts[s.evader_id] for s in known if s.tick == tick]
-        hard, soft = split_occupied(self.predator_id, self.predator_cells, ahead)
+        hard, soft = self._split_occupied(tick, known, forecasts, self.predator_id)
         forced = self._capturing_step(tick, known, forecasts, hard | soft, self.predator_id)
         if forced is not None:
             return forced, self.grid.target(self.cell, forced)
@@ -224,7 +223,7 @@ class PredatorBrain:
         shared inputs, so the robots of one process compute it once a tick
         (``last_call``; the flights advance per robot first, as before)."""
         self.flights.observe(tick, known)
-        snapshot = tuple((e, tuple(m)) for e, m in teams.items())
+        snapshot = tuple(zip(teams, map(tuple, teams.values()), strict=True))
         key = (self.context, self.weights, tick, snapshot, self.predator_cells, known,
                self.flights.flights, self._committed)
         return _LAST_PLAN.get(key, lambda: self._new_plan(tick, dict(snapshot), known))
@@ -258,6 +257,19 @@ class PredatorBrain:
         return plan_intercepts(self.grid, teams, self.predator_cells, forecasts, evader_cells,
                                self.flights.flights, self._committed, tick,
                                p.intercept_after)
+
+    def _split_occupied(self, tick: int, known: Sequence[Sighting],
+                        forecasts: Mapping[int, int], pid: int) -> tuple[frozenset, frozenset]:
+        """``split_occupied`` for robot ``pid`` against the evaders seen this tick at
+        their forecasts; the cells in id order and the forecasts are this tick's plan's,
+        found once for all robots."""
+        if self._plan is None or self._plan.forecasts is not forecasts:
+            ahead = [forecasts[s.evader_id] for s in known if s.tick == tick]
+            return split_occupied(pid, self.predator_cells, ahead)
+        order, ahead = self._plan.once("pose_order", lambda: (
+            PoseOrder(self.predator_cells),
+            [forecasts[s.evader_id] for s in known if s.tick == tick]))
+        return order.split(pid, ahead)
 
     def _capturing_step(self, tick: int, known: Sequence[Sighting],
                         forecasts: Mapping[int, int], avoid: frozenset[int],
@@ -302,10 +314,9 @@ class PredatorBrain:
                and owner.get(p) == eid]
         if sighting is None or eid not in forecasts or not ids:
             return None
-        ahead = [forecasts[s.evader_id] for s in known if s.tick == tick]
         views = []
         for pid in ids:
-            hard, soft = split_occupied(pid, self.predator_cells, ahead)
+            hard, soft = self._split_occupied(tick, known, forecasts, pid)
             forced = self._capturing_step(tick, known, forecasts, hard | soft, pid)
             views.append(member_view(self.grid, pid, self.predator_cells[pid], targets[pid],
                                      hard, forced))
@@ -316,8 +327,14 @@ class PredatorBrain:
     def _search(self, tick: int, known: Sequence[Sighting]) -> int:
         """Local-max search; never into a cell held now by another predator or by an
         evader seen this tick (stricter than the hard/soft split: a stall costs little)."""
-        occupied = {c for pid, c in self.predator_cells.items() if pid != self.predator_id}
-        occupied.update(s.cell for s in known if s.tick == tick)
+        if self._plan is not None:  # this tick's (shared) plan: the same poses and memory
+            order, seen = self._plan.once("search_cells", lambda: (
+                PoseOrder(self.predator_cells), [s.cell for s in known if s.tick == tick]))
+            occupied = order.others(self.predator_id)
+        else:
+            occupied = {c for pid, c in self.predator_cells.items() if pid != self.predator_id}
+            seen = [s.cell for s in known if s.tick == tick]
+        occupied.update(seen)
         p = self.params
         return search_action(self.expectation, self.cell, occupied, p.fallback,
                              p.fallback_threshold)

@@ -13,6 +13,7 @@ single move completes a capture of any evader at its forecast cell.
 
 from __future__ import annotations
 
+from bisect import bisect_left, bisect_right
 from collections.abc import Collection, Mapping, Sequence
 
 from pursuit_sim.grid import ACTIONS, STAY, Grid
@@ -51,6 +52,37 @@ def split_occupied(predator_id: int, predator_cells: Mapping[int, int],
         elif pid < predator_id:
             soft.add(c)
     return frozenset(hard), frozenset(soft - hard)
+
+
+class PoseOrder:
+    """The tick's predator cells in id order, so ``split_occupied`` for each robot is
+    two slices instead of a Python loop over every robot (512 at scale, once per team
+    member a tick). Same sets as ``split_occupied`` (only membership is read)."""
+
+    def __init__(self, predator_cells: Mapping[int, int]):
+        items = sorted(predator_cells.items())
+        self._ids = [pid for pid, _ in items]
+        self._cells = [c for _, c in items]
+
+    def _around(self, predator_id: int) -> tuple[list[int], list[int]]:
+        """(cells of lower ids, cells of higher ids)."""
+        lo = bisect_left(self._ids, predator_id)
+        hi = bisect_right(self._ids, predator_id, lo)
+        return self._cells[:lo], self._cells[hi:]
+
+    def split(self, predator_id: int, evader_cells: Collection[int]
+              ) -> tuple[frozenset, frozenset]:
+        """``split_occupied(predator_id, predator_cells, evader_cells)``."""
+        lower, higher = self._around(predator_id)
+        hard = frozenset(evader_cells).union(higher)
+        return hard, frozenset(lower).difference(hard)
+
+    def others(self, predator_id: int) -> set[int]:
+        """Every other robot's cell (``{c for p, c in cells.items() if p != id}``)."""
+        lower, higher = self._around(predator_id)
+        out = set(lower)
+        out.update(higher)
+        return out
 
 
 def capturing_step(grid: Grid, cell: int, evaders: Collection[tuple[int, int]],
