@@ -26,6 +26,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 VARIANTS = ("full", "merged", "one-hop")
+STALL_SECONDS = 10.0  # a tick not closed this long after the last: the run stops, "stalled"
 sys.path.insert(0, str(ROOT / "tests" / "ros"))
 
 
@@ -191,7 +192,7 @@ def world(n: int, ticks: int, paper: bool, variant: str) -> dict:
 
     def maybe_step() -> None:
         if box["actions"] == n and (box["teams"] or variant == "one-hop"):
-            box.update(tick=box["tick"] + 1, actions=0, teams=False)
+            box.update(tick=box["tick"] + 1, actions=0, teams=False, moved=time.monotonic())
             begin()
 
     def on_action(msg) -> None:
@@ -213,13 +214,19 @@ def world(n: int, ticks: int, paper: bool, variant: str) -> dict:
             and time.monotonic() < deadline:
         time.sleep(0.1)
     time.sleep(1.0)  # every reader's discovery of every writer settles
-    box["start"] = time.monotonic()
+    box["start"] = box["moved"] = time.monotonic()
     begin()
-    _spin(node, lambda: box["end"] > 0)
+    _spin(node, lambda: box["end"] > 0 or time.monotonic() - box["moved"] > STALL_SECONDS)
+    stalled = box["end"] == 0
+    if stalled:  # nothing has timeouts here: a lost or unmatched sample stops the ring
+        box["end"] = time.monotonic()
+        state.finished = True
+        state_pub.publish(state)
     time.sleep(0.5)  # the final state reaches everyone
     rclpy.try_shutdown()
-    return {"ticks": ticks, "seconds": round(box["end"] - box["start"], 3),
-            "ticks_per_s": round(ticks / (box["end"] - box["start"]), 1)}
+    done = box["tick"]
+    return {"ticks": done, "seconds": round(box["end"] - box["start"], 3),
+            "ticks_per_s": round(done / (box["end"] - box["start"]), 1), "stalled": stalled}
 
 
 def measure(robots: int, ticks: int, payload: str, variant: str) -> dict:
@@ -232,11 +239,13 @@ def measure(robots: int, ticks: int, payload: str, variant: str) -> dict:
     try:
         return world(robots, ticks, payload == "paper", variant)
     finally:
+        deadline = time.monotonic() + 20  # for all of them, then the rest are killed
         for child in children:
             try:
-                child.wait(timeout=20)
+                child.wait(timeout=max(0.1, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
                 child.kill()
+                child.wait()
 
 
 def main() -> int:
@@ -268,7 +277,8 @@ def main() -> int:
             print(f"  {args.robots} robot processes + world + coordinator, {args.variant} "
                   f"protocol, {payload} "
                   f"messages: {results[payload]['ticks_per_s']} ticks/s "
-                  f"({args.ticks} ticks in {results[payload]['seconds']} s)", flush=True)
+                  f"({results[payload]['ticks']} ticks in {results[payload]['seconds']} s"
+                  f"{', STALLED' if results[payload]['stalled'] else ''})", flush=True)
     print(json.dumps({"bench": "protocol_floor", "robots": args.robots, "ticks": args.ticks,
                       "variant": args.variant,
                       "results": results}))
