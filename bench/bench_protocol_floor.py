@@ -11,7 +11,7 @@ the same types with empty sequences. The figure bounds what any node logic can r
 with this protocol on this machine: a pursuit over ROS cannot tick faster than this.
 
     . env.sh && python bench/bench_protocol_floor.py [--robots 10] [--ticks 500]
-        [--payload paper|empty|both] [--variant full|merged|one-hop]
+        [--payload paper|empty|both] [--variant full,merged,one-hop]
 """
 
 from __future__ import annotations
@@ -252,36 +252,43 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robots", type=int, default=10)
     parser.add_argument("--ticks", type=int, default=500)
-    parser.add_argument("--payload", choices=("paper", "empty", "both"), default="both")
-    parser.add_argument("--variant", choices=VARIANTS, default="full",
-                        help="full: the pursuit's protocol; merged: one robot message "
-                             "(sightings) instead of two; one-hop: world_state -> action, "
-                             "no coordinator (the lockstep the issue quotes)")
+    parser.add_argument("--payload", choices=("paper", "empty", "both"), default="paper")
+    parser.add_argument("--variant", default=",".join(VARIANTS),
+                        help="comma list of: full (the pursuit's protocol), merged (one "
+                             "robot message, sightings, instead of two), one-hop "
+                             "(world_state -> action, no coordinator: the lockstep the "
+                             "issue quotes); default all three")
     parser.add_argument("--role", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args()
-    paper = args.payload == "paper"
-    if args.role == "coordinator":
-        coordinator(args.robots, paper, args.variant)
-        return 0
-    if args.role and args.role.startswith("robot:"):
-        robot(int(args.role.split(":")[1]), args.robots, paper, args.variant)
+    variants = args.variant.split(",")
+    if not set(variants) <= set(VARIANTS):
+        parser.error(f"--variant: each of {', '.join(VARIANTS)}, got {args.variant!r}")
+    if args.role:
+        paper, variant = args.payload == "paper", variants[0]
+        if args.role == "coordinator":
+            coordinator(args.robots, paper, variant)
+        else:
+            robot(int(args.role.split(":")[1]), args.robots, paper, variant)
         return 0
     from domain_coordinator import domain_id
 
-    results = {}
+    rows = []
+    payloads = ("paper", "empty") if args.payload == "both" else (args.payload,)
     with domain_id() as did:
         os.environ["ROS_DOMAIN_ID"] = str(did)
         os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-        for payload in (("paper", "empty") if args.payload == "both" else (args.payload,)):
-            results[payload] = measure(args.robots, args.ticks, payload, args.variant)
-            print(f"  {args.robots} robot processes + world + coordinator, {args.variant} "
-                  f"protocol, {payload} "
-                  f"messages: {results[payload]['ticks_per_s']} ticks/s "
-                  f"({results[payload]['ticks']} ticks in {results[payload]['seconds']} s"
-                  f"{', STALLED' if results[payload]['stalled'] else ''})", flush=True)
+        for variant in variants:
+            for payload in payloads:
+                row = {"variant": variant, "payload": payload,
+                       **measure(args.robots, args.ticks, payload, variant)}
+                rows.append(row)
+                print(f"  {args.robots} robot processes + world"
+                      f"{'' if variant == 'one-hop' else ' + coordinator'}, {variant} "
+                      f"protocol, {payload} messages: {row['ticks_per_s']} ticks/s "
+                      f"({row['ticks']} ticks in {row['seconds']} s"
+                      f"{', STALLED' if row['stalled'] else ''})", flush=True)
     print(json.dumps({"bench": "protocol_floor", "robots": args.robots, "ticks": args.ticks,
-                      "variant": args.variant,
-                      "results": results}))
+                      "results": rows}))
     return 0
 
 

@@ -19,12 +19,15 @@ from pathlib import Path
 BEGIN, END = "<!-- bench:begin -->", "<!-- bench:end -->"
 BENCHES = ("headless", "pettingzoo", "world", "predator", "team_formation", "ros_ticks",
            "ros_sweep")
+OPTIONAL = ("protocol_floor",)  # newer benches: a folder of an older run may lack them
 
 
 def load(folder: Path) -> dict[str, dict]:
     out = {}
-    for name in BENCHES:
+    for name in BENCHES + OPTIONAL:
         path = folder / f"{name}.json"
+        if name in OPTIONAL and not path.exists():
+            continue
         try:
             out[name] = json.loads(path.read_text())
         except (OSError, json.JSONDecodeError) as error:
@@ -61,16 +64,26 @@ def render(r: dict[str, dict], folder: Path) -> str:
     out += ["**(3) ROS ticks/s against robot count** (seed 0, tick limit "
             f"{r['ros_sweep']['max_ticks']}; headless on the same config):", ""]
     out += table(["robots", "per process", "processes", "map", "evaders", "ticks",
-                  "ROS ticks/s", "headless ticks/s", "missed actions", "same trajectory"],
+                  "ROS ticks/s", "headless ticks/s", "missed actions", "partial inputs",
+                  "same trajectory"],
                  [[x["predators"], x["robots_per_process"], x["processes"],
                    x.get("map", "36x25"), x.get("evaders", 4), x["ticks"],
                    x["ros_ticks_per_s"], x["headless_ticks_per_s"], x["missed_actions"],
-                   x["same_trajectory"]] for x in r["ros_sweep"]["results"]])
+                   x.get("partial_inputs", "-"), x["same_trajectory"]]
+                  for x in r["ros_sweep"]["results"]])
     rt = r["ros_ticks"]
     out += [f"Paper setting, seeds 0..{rt['seeds'] - 1} (`bench_ros_ticks.py`): "
             + ", ".join(f"{k} {v}" for k, v in rt["ticks_per_second"].items())
             + f" ticks/s; every ROS run gave the headless trajectory: "
             f"{rt['same_trajectories']}.", ""]
+    if "protocol_floor" in r:
+        fl = r["protocol_floor"]
+        out += [f"The protocol alone (`bench_protocol_floor.py`: {fl['robots']} robot "
+                "processes, the same messages, QoS and executor, nodes that only answer; "
+                "the ceiling of any node logic):", ""]
+        out += table(["protocol", "messages", "ticks", "seconds", "ticks/s", "stalled"],
+                     [[x["variant"], x["payload"], x["ticks"], x["seconds"], x["ticks_per_s"],
+                       x["stalled"]] for x in fl["results"]])
     out += ["**(4) One team-formation round** (association rules; median ms):", ""]
     out += table(["predators", "evaders", "apriori ms", "fpgrowth ms", "teams"],
                  [[x["predators"], x["evaders"], x["apriori_ms"], x["fpgrowth_ms"],

@@ -22,10 +22,10 @@ python -m pip install --quiet --disable-pip-version-check -r requirements/bench.
 out=${BENCH_OUT:-$root/bench/results/$(date +%Y%m%d-%H%M%S)}
 mkdir -p "$out"
 if [ "$quick" = 1 ]; then
-  seeds=2 steps=5000 pz=300 ticks=3 counts=4 groups=12:6 repeats=1
+  seeds=2 steps=5000 pz=300 ticks=3 counts=4 groups=12:6 repeats=1 floor_ticks=50
 else
   seeds=12 steps=50000 pz=2000 ticks=20 counts=4,10,30,60 groups=60:30,200:50@64x64x50
-  repeats=5
+  repeats=5 floor_ticks=500
 fi
 run() {  # run NAME ARGS...: one bench, its output kept, its last line as JSON
   local name=$1
@@ -41,5 +41,6 @@ run predator bench/bench_predator.py --seeds "$seeds"
 run team_formation bench/bench_team_formation.py --repeats "$repeats"
 run ros_ticks bench/bench_ros_ticks.py --seeds 3
 run ros_sweep bench/bench_ros_ticks.py --sweep --counts "$counts" --groups "$groups"
+run protocol_floor bench/bench_protocol_floor.py --ticks "$floor_ticks"
 python bench/report.py "$out" --doc docs/performance.md
 echo "run_all.sh: results in $out; tables written to docs/performance.md"
