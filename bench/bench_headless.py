@@ -52,8 +52,9 @@ class TimedEpisode(HeadlessEpisode):
         self.parts = {"sense": 0.0, "teams": 0.0, "decide": 0.0, "world": 0.0}
         self._wrap(self.coordinator, "step", "teams")
         self._wrap(self.world, "step", "world")
+        self._wrap(self, "sense_attributes", "sense")
         for brain in self.brains:
-            for name, part in (("observe", "sense"), ("attribute_columns", "sense"),
+            for name, part in (("observe", "sense"),
                                ("merge_sightings", "decide"), ("decide", "decide")):
                 self._wrap(brain, name, part)
 

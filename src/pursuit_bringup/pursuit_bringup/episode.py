@@ -23,6 +23,7 @@ from pursuit_coordinator.attribute_table import AttributeTable
 from pursuit_coordinator.attributes import Team
 from pursuit_coordinator.coordinator import Coordinator
 from pursuit_coordinator.evaders import EvaderRegistry, EvaderReport, coordinator_rng
+from pursuit_predator.attribute_batch import columns_for_requests
 from pursuit_predator.brain import MapContext, PredatorBrain
 from pursuit_predator.memory import Sighting
 from pursuit_predator.qlearning.loader import build_motion, load_motion_policy
@@ -109,13 +110,9 @@ class HeadlessEpisode:
         cells = world.predator_cells
         observations = [world.observe(i) for i in range(len(self.brains))]
         own: dict[int, list[Sighting]] = {}
-        columns = []
         for i in online:
             own[i] = self.brains[i].observe(tick, cells, observations[i])
-            columns.append(self.brains[i].attribute_columns(tick))
-        # The robots' columns as they are: the coordinator builds the few records it
-        # reads (the same values the ROS node copies from each message).
-        attributes = AttributeTable(columns)
+        attributes = self.sense_attributes(tick, online)
         everything = [s for i in online for s in own[i]]
         self.registry.merge(reports_from(everything, world.grid.width))
         self.teams = self.coordinator.step(tick, self.registry.infos(), attributes, online)
@@ -134,6 +131,13 @@ class HeadlessEpisode:
         self.deliver_captures(result)
         self._log_tick(teams, result)
         return result
+
+    def sense_attributes(self, tick: int, online: Sequence[int]) -> AttributeTable:
+        """Every online robot's attributes, computed together (``attribute_batch``)
+        and handed over as columns: the coordinator builds the few records it reads
+        (the same values the ROS node copies from each robot's message)."""
+        requests = [self.brains[i].attribute_request(tick) for i in online]
+        return AttributeTable(columns_for_requests(requests))
 
     def deliver_captures(self, result: TickResult) -> None:
         """Step 0 of the next tick: every party learns of the captures.

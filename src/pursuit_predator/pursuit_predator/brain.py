@@ -26,6 +26,7 @@ from pursuit_sim.capture_probability import DEFAULT_WEIGHTS, CaptureWeights
 from pursuit_sim.grid import Grid
 from pursuit_sim.perception import SightTable
 
+from .attribute_batch import AttributeRequest
 from .attributes import AttributeColumns, AttributeModel, RobotAttributes
 from .expectation import ExpectationMap, SightIndex, search_action
 from .forecast import forecast_all
@@ -183,6 +184,13 @@ class PredatorBrain:
         evaders = [(s.evader_id, s.cell) for s in self.memory.known()]
         return self.context.model.columns_for_evaders(self.predator_id, self.cell, evaders,
                                                       self.busy, self.penalties)
+
+    def attribute_request(self, tick: int) -> AttributeRequest:
+        """What ``attribute_columns`` reads, for ``columns_for_requests``: the robots
+        of one process computed together (``attribute_batch.py``), the same values."""
+        del tick
+        return AttributeRequest(self.context.model, self.predator_id, self.cell,
+                                self.memory.known(), self.busy, self.penalties)
 
     def decide(self, tick: int, teams: Teams) -> tuple[int, int | None]:
         """(action, target cell) for this tick; target None while searching."""

@@ -1,0 +1,134 @@
+"""The attributes of every robot of one process at once, numpy over all (robot,
+remembered evader) pairs.
+
+``AttributeModel.columns_for_evaders`` is numpy over one robot's ~100 remembered
+evaders; at 512 robots its twenty-odd numpy calls a robot were most of "sense". Here
+the 55,000 pairs of a tick are one flat array per field, cut back per robot. Every
+value is the same elementwise IEEE operation on the same operands as in
+``columns_for_evaders`` (no reduction, so no summation order), hence the same floats:
+masked entries are computed and then discarded instead of left out, and
+``math.hypot`` of the integer offsets is read from a table of ``math.hypot`` itself.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from pursuit_sim.grid import UNREACHABLE, Grid
+
+from .attributes import AttributeColumns, AttributeModel, PotentialField, _clip01
+from .memory import Sighting
+
+
+@dataclass(frozen=True, slots=True)
+class AttributeRequest:
+    """What one robot's attributes depend on (``PredatorBrain.attribute_request``)."""
+
+    model: AttributeModel
+    predator_id: int
+    cell: int
+    known: tuple[Sighting, ...]  # its remembered evaders, by evader id (shared tuple)
+    busy: bool
+    penalties: float
+
+
+def columns_for_requests(requests: Sequence[AttributeRequest]) -> list[AttributeColumns]:
+    """``model.columns_for_evaders`` of every request, in order, robots of one model
+    computed together."""
+    groups: dict[int, list[int]] = {}
+    for k, r in enumerate(requests):
+        groups.setdefault(id(r.model), []).append(k)
+    out: list[AttributeColumns | None] = [None] * len(requests)
+    for ks in groups.values():
+        for k, columns in zip(ks, _one_model([requests[k] for k in ks]), strict=True):
+            out[k] = columns
+    return out  # type: ignore[return-value]
+
+
+def _one_model(group: list[AttributeRequest]) -> list[AttributeColumns]:
+    """Every (robot, remembered evader) pair of the group as one flat array per field,
+    robot after robot, then cut back into each robot's columns."""
+    model = group[0].model
+    p, rows = model.params, model.grid.distance_rows
+    evaders = _evaders_per_known(group, rows)
+    paths: list[int] = []
+    for r in group:
+        cell = r.cell
+        paths.extend([row[cell] for row in evaders[id(r.known)][2]])
+    counts = [len(evaders[id(r.known)][0]) for r in group]
+    path = np.array(paths, dtype=np.int64)
+    reachable = path != UNREACHABLE
+    cab = np.where(reachable, _clip01(1.0 - path / model.diameter), 0.0)
+    beta = np.repeat([p.beta_busy if r.busy else p.beta_spare for r in group], counts)
+    eli = _clip01(p.alpha * cab + beta)
+    steps = np.where(reachable, path, model.diameter)
+    penalties = np.repeat(np.array([r.penalties for r in group], dtype=np.float64), counts)
+    cost = p.step_cost * steps + p.comm_cost + penalties
+    robot_cells = np.repeat(np.array([r.cell for r in group], dtype=np.int64), counts)
+    evader_cells = np.array([c for r in group for c in evaders[id(r.known)][1]],
+                            dtype=np.int64)
+    force = forces_flat(model.field, robot_cells, evader_cells)
+    f, c, el, co = force.tolist(), cab.tolist(), eli.tolist(), cost.tolist()
+    out, at = [], 0
+    for r, n in zip(group, counts, strict=True):
+        end = at + n
+        out.append(AttributeColumns(r.predator_id, r.busy, evaders[id(r.known)][0], f[at:end],
+                                    c[at:end], el[at:end], paths[at:end], co[at:end]))
+        at = end
+    return out
+
+
+def _evaders_per_known(group: list[AttributeRequest], rows) -> dict[int, tuple]:
+    """id(known) -> (evader ids, their cells, their distance rows), once per distinct
+    memory (robots with the same memory share one ``known`` tuple)."""
+    out: dict[int, tuple] = {}
+    for r in group:
+        if id(r.known) not in out:
+            cells = [s.cell for s in r.known]
+            out[id(r.known)] = ([s.evader_id for s in r.known], cells, [rows[c] for c in cells])
+    return out
+
+
+def forces_flat(field: PotentialField, robot_cells: np.ndarray,
+                evader_cells: np.ndarray) -> np.ndarray:
+    """``field.forces(r, [e])[0]`` for every pair (r, e) of ``robot_cells`` and
+    ``evader_cells`` (equal lengths)."""
+    grid = field.grid
+    dx, dy = _offsets(grid, robot_cells, evader_cells)
+    table = field.__dict__.get("_hypot_table")  # kept with the field: one per map
+    if table is None:
+        table = field.__dict__["_hypot_table"] = _hypot_table(grid)
+    d = table[np.abs(dx), np.abs(dy)]
+    total = field.xi * d
+    rho = field.rho[robot_cells]
+    rho0 = field._effective_rho0s(evader_cells)
+    push_at = (rho <= rho0) & (d != 0.0)
+    if push_at.any():
+        ax, ay = field.away[robot_cells, 0], field.away[robot_cells, 1]
+        with np.errstate(all="ignore"):  # the entries left out may divide by zero
+            push = field.eta * (1.0 / rho - 1.0 / rho0) / (rho * rho)
+            pushed = total + push * (ax * dx + ay * dy) / d
+        total = np.where(push_at, pushed, total)
+    total[d == 0.0] = 0.0
+    return total
+
+
+def _offsets(grid: Grid, a: np.ndarray, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``attributes._offsets`` pair by pair."""
+    dx = cells % grid.width - a % grid.width
+    dy = cells // grid.width - a // grid.width
+    if grid.torus:
+        dx = (dx + grid.width // 2) % grid.width - grid.width // 2
+        dy = (dy + grid.height // 2) % grid.height - grid.height // 2
+    return dx, dy
+
+
+def _hypot_table(grid: Grid) -> np.ndarray:
+    """``math.hypot(i, j)`` for every |dx| = i, |dy| = j a grid can give (it reads
+    absolute values, so the sign does not matter)."""
+    return np.array([[math.hypot(i, j) for j in range(grid.height + 1)]
+                     for i in range(grid.width + 1)])
