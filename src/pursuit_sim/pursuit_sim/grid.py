@@ -9,6 +9,8 @@ all-pairs table is computed once per map.
 
 from __future__ import annotations
 
+from array import array
+from collections.abc import Sequence
 from functools import cached_property
 
 import numpy as np
@@ -22,6 +24,7 @@ DELTAS = ((0, 0), (0, 1), (1, 0), (0, -1), (-1, 0))
 TOPOLOGIES = ("torus", "bounded")
 UNREACHABLE = np.iinfo(np.int32).max
 EAGER_CELLS = 4096  # maps up to 64 x 64 compute every distance row up front
+_INT32 = next(code for code in "ilh" if array(code).itemsize == 4)  # the rows' type code
 ROW_BUDGET = 64 * 2**20  # at most this many cached distances (list entries) on larger maps
 
 
@@ -241,7 +244,10 @@ class Grid:
 
         Small maps get every row up front (one BFS call); large ones compute each row on
         first use and keep at most ``ROW_BUDGET`` entries, since the full table of a
-        128 x 128 map is 268 million numbers. The lengths are the same either way.
+        128 x 128 map is 268 million numbers. The lengths are the same either way;
+        the rows computed on use are int32 ``array.array`` s instead of tuples (a copy of
+        the row's bytes, 5 us, where building a 16,384-int tuple took 130 us; indexing
+        either gives a Python int).
         """
         rows = DistanceRows(self)
         if self.n_cells <= EAGER_CELLS:
@@ -300,7 +306,7 @@ class Grid:
 
 
 class DistanceRows(dict):
-    """cell -> tuple of path lengths from it, a BFS row computed on first look-up.
+    """cell -> path lengths from it (int32 array), a BFS row computed on first look-up.
 
     A dict with ``__missing__`` so a hit costs one C-level look-up, like the list of
     lists it replaces. Past ``ROW_BUDGET`` entries it drops every row and starts again
@@ -312,10 +318,11 @@ class DistanceRows(dict):
         self._grid = grid
         self._max_rows = max(1, ROW_BUDGET // max(1, grid.n_cells))
 
-    def __missing__(self, cell: int) -> tuple[int, ...]:
+    def __missing__(self, cell: int) -> Sequence[int]:
         if len(self) >= self._max_rows:
             self.clear()
-        row = tuple(self._grid.distance_row(int(cell)).tolist())
+        row = array(_INT32)  # holds no objects: nothing for the collector to walk
+        row.frombytes(self._grid.distance_row(int(cell)).tobytes())
         self[cell] = row
         return row
 

@@ -46,7 +46,7 @@ def test_rows_table_and_diameter_match_the_undirected_reference(seed, width, hei
     assert (grid.distance_table == table).all()
     lazy = DistanceRows(grid)
     for cell in range(grid.n_cells):
-        assert lazy[cell] == tuple(table[cell].tolist())
+        assert list(lazy[cell]) == table[cell].tolist()
     moves = np.where(grid.blocked_flat[:, None], -1, grid._move_table[:, 1:])
     expected = _reference_diameter(grid, table)
     assert grid.diameter == expected
