@@ -45,9 +45,7 @@ from .base import TeamFormer
 from .mining import (
     Rule,
     classify,
-    columns_for_teams,
-    mine_rules,
-    relevant_to_teams,
+    mine_team_rules,
     thresholds,
 )
 from .params import CoordinatorParams
@@ -111,8 +109,8 @@ def mine_evader(
     passes: list[tuple[Rule, ...]] = []
     for pass_no in range(params.max_mining_passes):
         scope = params.uninteresting_scope
-        rules = mine_rules([items[p] for p in rest], min_sup, min_conf, params.algorithm,
-                           relevant_to_teams(scope), columns_for_teams(scope))
+        rules = mine_team_rules([items[p] for p in rest], min_sup, min_conf,
+                                params.algorithm, scope)
         passes.append(tuple(rules))
         interesting, uninteresting = classify(rules, params.uninteresting_scope)
         newly: set[int] = set()

@@ -118,6 +118,27 @@ def mine_rules(
     return sort_rules(rules)
 
 
+_TEAM_RULES: dict[tuple, tuple[Rule, ...]] = {}
+TEAM_RULES_KEPT = 512  # remembered minings (dropped all at once past this)
+
+
+def mine_team_rules(transactions: Sequence[frozenset[str]], min_support: float,
+                    min_confidence: float, algorithm: str, scope: str) -> list[Rule]:
+    """``mine_rules`` with the relevance and columns of team building (``scope``),
+    remembered by its exact inputs: an evader waiting for a team often has the same
+    transactions as a tick before (a quarter of the minings at 512 robots), and the
+    rules are a pure function of them, so a repeat is a look-up instead of mlxtend."""
+    key = (tuple(transactions), min_support, min_confidence, algorithm, scope)
+    rules = _TEAM_RULES.get(key)
+    if rules is None:
+        if len(_TEAM_RULES) >= TEAM_RULES_KEPT:
+            _TEAM_RULES.clear()
+        rules = _TEAM_RULES[key] = tuple(mine_rules(
+            transactions, min_support, min_confidence, algorithm, relevant_to_teams(scope),
+            columns_for_teams(scope)))
+    return list(rules)
+
+
 def _order(rule: Rule) -> tuple:
     """Confidence desc, support desc, then the text's order: items are two characters,
     so comparing sorted item tuples orders exactly as comparing "a1^b2 => c3" strings,

@@ -1,0 +1,44 @@
+"""mine_team_rules (mining remembered by its exact inputs) against mine_rules with
+team building's relevance and columns, on random transactions, repeats included."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pursuit_coordinator import mining
+from pursuit_coordinator.mining import (
+    ITEMS,
+    columns_for_teams,
+    mine_rules,
+    mine_team_rules,
+    relevant_to_teams,
+)
+
+pytestmark = pytest.mark.unit
+
+
+def _transactions(rng: np.random.Generator) -> list[frozenset[str]]:
+    """One item of each attribute (a..f: two-character items a1, a2, ...) per row."""
+    by_letter: dict[str, list[str]] = {}
+    for item in ITEMS:
+        by_letter.setdefault(item[0], []).append(item)
+    kinds = [frozenset(rng.choice(v) for v in by_letter.values()) for _ in range(4)]
+    return [kinds[int(k)] for k in rng.integers(0, len(kinds), size=int(rng.integers(1, 40)))]
+
+
+@pytest.mark.parametrize("scope", ["former", "any"])
+def test_remembered_minings_equal_fresh_ones(scope, monkeypatch):
+    monkeypatch.setattr(mining, "_TEAM_RULES", {})
+    monkeypatch.setattr(mining, "TEAM_RULES_KEPT", 5)  # also exercise the drop
+    rng = np.random.default_rng(len(scope))
+    inputs = [(_transactions(rng), float(rng.choice([0.05, 0.2])), 0.6) for _ in range(8)]
+    for transactions, sup, conf in inputs * 2 + inputs[::-1]:
+        got = mine_team_rules(transactions, sup, conf, "apriori", scope)
+        want = mine_rules(transactions, sup, conf, "apriori", relevant_to_teams(scope),
+                          columns_for_teams(scope))
+        assert got == want
+        assert [r.support.hex() for r in got] == [r.support.hex() for r in want]
+        assert [r.confidence.hex() for r in got] == [r.confidence.hex() for r in want]
+        got.clear()  # a caller's list is its own
+        assert mine_team_rules(transactions, sup, conf, "apriori", scope) == want
