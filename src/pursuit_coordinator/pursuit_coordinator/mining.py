@@ -15,7 +15,6 @@ from functools import cached_property
 import pandas as pd
 from mlxtend.frequent_patterns import apriori, association_rules, fpgrowth
 
-from .counted_mining import frequent_itemsets, rules_of
 from .discretise import ITEMS, item_sort_key
 
 # Thresholds are compared with a hair of slack so that support = count / n equals
@@ -134,32 +133,10 @@ def mine_team_rules(transactions: Sequence[frozenset[str]], min_support: float,
     if rules is None:
         if len(_TEAM_RULES) >= TEAM_RULES_KEPT:
             _TEAM_RULES.clear()
-        mine = mine_rules_counted if algorithm == "apriori" else mine_rules
-        rules = _TEAM_RULES[key] = tuple(mine(
+        rules = _TEAM_RULES[key] = tuple(mine_rules(
             transactions, min_support, min_confidence, algorithm, relevant_to_teams(scope),
             columns_for_teams(scope)))
     return list(rules)
-
-
-def mine_rules_counted(
-    transactions: Sequence[frozenset[str]],
-    min_support: float,
-    min_confidence: float,
-    algorithm: str = "apriori",
-    relevant: Callable[[frozenset, frozenset], bool] | None = None,
-    columns: Sequence[str] = ITEMS,
-) -> list[Rule]:
-    """``mine_rules`` with apriori, from counts of the distinct transactions instead of
-    mlxtend's DataFrame: the same rules and floats (``counted_mining.py`` says why)."""
-    if algorithm != "apriori":
-        raise ValueError(f"counted mining is apriori's, not {algorithm!r}")
-    if not transactions:
-        return []
-    min_support = min(1.0, max(min_support - _SLACK, _SLACK))
-    supports = frequent_itemsets(transactions, min_support, columns)
-    found = rules_of(supports, len(transactions), max(0.0, min_confidence - _SLACK),
-                     relevant)
-    return sort_rules(Rule(a, c, s, conf) for a, c, s, conf in found)
 
 
 def _order(rule: Rule) -> tuple:
