@@ -24,6 +24,7 @@ from pursuit_coordinator.attributes import EvaderInfo, PredatorAttributes, Team
 from pursuit_coordinator.discretise import eligibility
 from pursuit_coordinator.formation import make_team_former
 from pursuit_coordinator.history import History
+from pursuit_coordinator.mining import forget_team_rules
 from pursuit_coordinator.params import CoordinatorParams
 
 SIZES = (10, 100, 500)
@@ -66,6 +67,7 @@ def time_round(n: int, algorithm: str, repeats: int) -> tuple[float, int]:
     former = make_team_former("association", params, np.random.default_rng(0))
     times, teams = [], []
     for _ in range(repeats):
+        forget_team_rules()  # every repeat mines: the round's memo would answer them
         start = time.perf_counter()
         teams = former.form(200, evaders, attributes, set(range(n)), history)
         times.append(time.perf_counter() - start)

@@ -139,6 +139,12 @@ def mine_team_rules(transactions: Sequence[frozenset[str]], min_support: float,
     return list(rules)
 
 
+def forget_team_rules() -> None:
+    """Drop the remembered minings (a benchmark that times the mining itself, round
+    after round on the same transactions, would otherwise time look-ups)."""
+    _TEAM_RULES.clear()
+
+
 def _order(rule: Rule) -> tuple:
     """Confidence desc, support desc, then the text's order: items are two characters,
     so comparing sorted item tuples orders exactly as comparing "a1^b2 => c3" strings,
