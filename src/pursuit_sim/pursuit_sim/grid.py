@@ -258,7 +258,11 @@ class Grid:
     def near_rows(self):
         """Path lengths from a source to cells near it (``near_rows[a][b]``, the same
         numbers as ``distance_rows``): a search only as far as the look-ups need, for
-        sources that change every tick (``near_rows.py``)."""
+        sources that change every tick (``near_rows.py``). On a map small enough for
+        every row up front the rows themselves answer (a search would only add work:
+        ``bench/bench_robot_node.py``, one robot's CPU a tick on the paper's map)."""
+        if self.n_cells <= EAGER_CELLS:
+            return self.distance_rows
         from .near_rows import NearRows  # it imports this module
         return NearRows(self)
 
