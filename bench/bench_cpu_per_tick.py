@@ -18,13 +18,13 @@ import argparse
 import collections
 import json
 import os
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "ros"))
+from pursuit_runs import run_pursuit  # noqa: E402  (bench/, beside this script)
 
 
 def role(name: str) -> str:
@@ -53,23 +53,16 @@ def main() -> int:
     parser.add_argument("--seed", type=int, default=4)
     parser.add_argument("--predators", type=int, default=10)
     args = parser.parse_args()
-    from domain_coordinator import domain_id
-
-    with tempfile.TemporaryDirectory() as tmp, domain_id() as did:
+    with tempfile.TemporaryDirectory() as tmp:
         account = Path(tmp) / "cpu"
         account.mkdir()
-        env = {**os.environ, "ROS_DOMAIN_ID": str(did), "PURSUIT_CPU_ACCOUNT": str(account),
-               "PYTHONPATH": os.pathsep.join([str(ROOT / "bench" / "cpu_accounting"),
-                                              os.environ.get("PYTHONPATH", "")])}
-        result = subprocess.run([str(ROOT / "scripts" / "run_pursuit.sh"), "--no-record",
-                                 "--motion", "greedy", "--seed", str(args.seed),
-                                 "--predators", str(args.predators),
-                                 "--out", str(Path(tmp) / "run")],
-                                env=env, capture_output=True, text=True, timeout=900,
-                                check=False)
-        if result.returncode != 0:
-            sys.exit(f"bench_cpu_per_tick: run_pursuit.sh failed ({result.returncode})")
-        summary = json.loads((Path(tmp) / "run" / "summary.json").read_text())
+        accounting = os.pathsep.join([str(ROOT / "bench" / "cpu_accounting"),
+                                      os.environ.get("PYTHONPATH", "")])
+        summary = run_pursuit("bench_cpu_per_tick", Path(tmp) / "run",
+                              ["--no-record", "--seed", str(args.seed),
+                               "--predators", str(args.predators)],
+                              env={"PURSUIT_CPU_ACCOUNT": str(account),
+                                   "PYTHONPATH": accounting}, timeout=900)
         rows = [json.loads(p.read_text()) for p in account.glob("*.json")]
     if summary["ticks"] < 100:
         sys.exit(f"bench_cpu_per_tick: the episode lasted {summary['ticks']} ticks; "

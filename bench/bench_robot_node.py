@@ -17,10 +17,8 @@ from __future__ import annotations
 import argparse
 import cProfile
 import json
-import os
 import pstats
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -28,19 +26,13 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "ros"))
+from pursuit_runs import run_pursuit  # noqa: E402  (bench/, beside this script)
+
 FIRST, LAST = 20, 120  # timed ticks: after the first ones build caches
 
 
 def record(folder: Path) -> Path:
-    from domain_coordinator import domain_id
-
-    with domain_id() as did:
-        env = {**os.environ, "ROS_DOMAIN_ID": str(did)}
-        result = subprocess.run([str(ROOT / "scripts" / "run_pursuit.sh"), "--motion", "greedy",
-                                 "--seed", "4", "--out", str(folder)], env=env,
-                                capture_output=True, text=True, timeout=600, check=False)
-    if result.returncode != 0:
-        sys.exit(f"bench_robot_node: run_pursuit.sh failed ({result.returncode})")
+    run_pursuit("bench_robot_node", folder, ["--seed", "4"], timeout=600)
     return folder / "bag"
 
 
@@ -80,9 +72,8 @@ def one_pass(messages, robot: int, profile: cProfile.Profile | None) -> float:
                                                  Parameter("motion", value="greedy")])
         node.action_pub = node.create_publisher(PredatorAction, "bench_action", 10)
         handlers = {"map": node._on_map, "world_state": node._on_state,
-                    "teams": node._on_teams}
-        handlers.update({k: node._on_observation for k, _ in messages
-                         if k.endswith("observation")})
+                    "teams": node._on_teams, f"predator_{robot}/observation":
+                    node._on_observation}
         def feed(part) -> None:
             for kind, message in part:
                 handlers[kind](message)

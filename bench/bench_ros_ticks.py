@@ -24,32 +24,20 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "ros"))
+from pursuit_runs import run_pursuit  # noqa: E402  (bench/, beside this script)
 
 
 def multi_process(seed: int, predators: int, extra: tuple[str, ...] = ()) -> dict:
-    from domain_coordinator import domain_id
-
-    with tempfile.TemporaryDirectory() as tmp, domain_id() as did:
-        os.environ["ROS_DOMAIN_ID"] = str(did)
-        out = Path(tmp) / "run"
-        # greedy motion, like the RunConfig() of the in-process and headless runs (the
-        # command line's default is joint Q-learning)
-        result = subprocess.run([str(ROOT / "scripts" / "run_pursuit.sh"), "--no-record",
-                                 "--motion", "greedy",
-                                 "--seed", str(seed), "--predators", str(predators),
-                                 "--out", str(out), *extra],
-                                capture_output=True, text=True, timeout=1800, check=False)
-        if result.returncode != 0:
-            sys.exit(f"bench_ros_ticks: run_pursuit.sh failed ({result.returncode}): "
-                     f"{result.stderr.strip().splitlines()[-1:]}")
-        return json.loads((out / "summary.json").read_text())
+    with tempfile.TemporaryDirectory() as tmp:
+        return run_pursuit("bench_ros_ticks", Path(tmp) / "run",
+                           ["--no-record", "--seed", str(seed), "--predators", str(predators),
+                            *extra])
 
 
 def in_process(seed: int, predators: int, executor_kind: str) -> dict:

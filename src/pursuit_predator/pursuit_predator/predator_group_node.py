@@ -90,6 +90,7 @@ class SharedInputs:
 
         self.node = node
         self.robots: list = []
+        self._watchers: list = []  # each robot's SubscriptionEventCallbacks
         topics = Topics(prefix)
         node.create_subscription(WorldState, topics.world_state, self._on_state, PROTOCOL_QOS)
         node.create_subscription(
@@ -98,8 +99,10 @@ class SharedInputs:
                                                        deadline=self._on_deadline))
 
     def join(self, robot) -> None:
+        """Take ``robot``'s inputs; its own coordinator-watch callbacks get the events."""
         self.robots.append(robot)
         self.robots.sort(key=lambda r: r.predator_id)
+        self._watchers.append(robot._watch_coordinator())
 
     def _on_state(self, message) -> None:
         for robot in self.robots:
@@ -110,12 +113,12 @@ class SharedInputs:
             robot._on_teams(message)
 
     def _on_liveliness(self, info) -> None:
-        for robot in self.robots:
-            robot._on_coordinator_liveliness(info.alive_count)
+        for watcher in self._watchers:
+            watcher.liveliness(info)
 
     def _on_deadline(self, info) -> None:
-        for robot in self.robots:
-            robot.faults.update(["deadline_missed"])
+        for watcher in self._watchers:
+            watcher.deadline(info)
 
 
 def make_nodes(ids: list[int], prefix: str, context=None) -> tuple[list, object]:
