@@ -272,11 +272,17 @@ def main() -> int:
         return 0
     from domain_coordinator import domain_id
 
+    from pursuit_bringup.launch_pursuit import discovery_environment
+
     rows = []
     payloads = ("paper", "empty") if args.payload == "both" else (args.payload,)
     with domain_id() as did:
         os.environ["ROS_DOMAIN_ID"] = str(did)
         os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        changes, note = discovery_environment(ROOT, args.robots + 2)  # as run_pursuit.sh
+        os.environ.update(changes)
+        if note:
+            print(f"  {note}", flush=True)
         for variant in variants:
             for payload in payloads:
                 row = {"variant": variant, "payload": payload,

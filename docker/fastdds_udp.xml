@@ -11,8 +11,9 @@
   and no sample is delivered. With the builtin transports off and one UDPv4 transport,
   every sample goes over UDP, within a host and across hosts alike.
 
-  The writer profile is that of src/pursuit_bringup/config/fastdds.xml (a 100 ms
-  heartbeat: why is said there); tests/test_static_install.py checks that both agree.
+  The writer profiles are those of src/pursuit_bringup/config/fastdds.xml (a 100 ms
+  heartbeat, but for ROS's own bookkeeping topics: why is said there);
+  tests/test_static_install.py checks that both agree.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -35,6 +36,30 @@
         <heartbeatPeriod>
           <sec>0</sec>
           <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_writer profile_name="ros_discovery_info">
+      <times>
+        <heartbeatPeriod>
+          <sec>3</sec>
+          <nanosec>0</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_writer profile_name="/parameter_events">
+      <times>
+        <heartbeatPeriod>
+          <sec>3</sec>
+          <nanosec>0</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_writer profile_name="/rosout">
+      <times>
+        <heartbeatPeriod>
+          <sec>3</sec>
+          <nanosec>0</nanosec>
         </heartbeatPeriod>
       </times>
     </data_writer>

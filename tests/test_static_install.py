@@ -181,8 +181,33 @@ def test_container_profile_is_udp_only_and_keeps_the_heartbeat():
              for d in docker.findall(".//transport_descriptor")}
     assert used and {types.get(t) for t in used} == {"UDPv4"}, f"transports {used} {types}"
     native = _profiles(ROOT / "src" / "pursuit_bringup" / "config" / "fastdds.xml")
-    assert (ET.tostring(docker.find(".//data_writer"))
-            == ET.tostring(native.find(".//data_writer"))), "writer profiles differ"
+    writers = [[ET.tostring(w) for w in profiles.findall(".//data_writer")]
+               for profiles in (docker, native)]
+    assert writers[0] == writers[1], "writer profiles differ"
+    named = {w.get("profile_name") for w in native.findall(".//data_writer")}
+    assert {"ros_discovery_info", "/parameter_events", "/rosout"} <= named
+
+
+def test_profile_for_large_graphs_keeps_discovery_on_localhost_with_more_indices():
+    many = _profiles(ROOT / "src" / "pursuit_bringup" / "config" / "fastdds_localhost_many.xml")
+    native = _profiles(ROOT / "src" / "pursuit_bringup" / "config" / "fastdds.xml")
+    participant = many.find(".//participant[@is_default_profile='true']")
+    assert participant.findtext("rtps/useBuiltinTransports").strip() == "false"
+    descriptors = {d.findtext("transport_id").strip(): d for d in many.iter("transport_descriptor")}
+    used = [t.text.strip() for t in participant.findall("rtps/userTransports/transport_id")]
+    types = sorted(descriptors[t].findtext("type").strip() for t in used)
+    assert types == ["SHM", "UDPv4"]
+    udp = next(descriptors[t] for t in used if descriptors[t].findtext("type").strip() == "UDPv4")
+    assert int(udp.findtext("maxInitialPeersRange")) > 32  # LOCALHOST's reach in rmw_fastrtps
+    assert [a.text.strip() for a in udp.findall("interfaceWhiteList/address")] == ["127.0.0.1"]
+    builtin = participant.find("rtps/builtin")
+    for locators in ("metatrafficUnicastLocatorList", "initialPeersList"):
+        assert [a.text.strip() for a in builtin.findall(f"{locators}/locator/udpv4/address")] \
+            == ["127.0.0.1"], locators
+    assert builtin.find("metatrafficMulticastLocatorList") is None
+    writers = [[ET.tostring(w) for w in profiles.findall(".//data_writer")]
+               for profiles in (many, native)]
+    assert writers[0] == writers[1], "writer profiles differ"
 
 
 def test_transport_probe_counts_only_fast_dds_segments():

@@ -9,6 +9,16 @@
   heartbeat period is 3 s, longer than the protocol's 2 s timeouts, so the first tick of
   a freshly started graph could time out. A 100 ms heartbeat makes that recovery prompt.
   The ROS QoS of every endpoint still comes from the nodes; only writer timing is set here.
+
+  Except for ROS's own bookkeeping topics: every participant writes ros_discovery_info
+  and every other one reads it, so its writers and readers grow as the square of the
+  processes on a host, and a 100 ms heartbeat on each of those pairs is what made 60 robot
+  processes collapse. Measured here (60 idle robot processes and a coordinator of
+  bench/bench_protocol_floor.py, CPU of all their threads over 20 s after start-up):
+  1.75 to 1.80 of the 2 cores with the 100 ms heartbeat on every writer, 0.50 with the
+  profiles below, 0.41 with Fast DDS's defaults everywhere. rmw_fastrtps applies a
+  data_writer profile named like a topic to that topic's writers (ros_discovery_info,
+  /parameter_events and /rosout below keep Fast DDS's 3 s default).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -17,6 +27,30 @@
         <heartbeatPeriod>
           <sec>0</sec>
           <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_writer profile_name="ros_discovery_info">
+      <times>
+        <heartbeatPeriod>
+          <sec>3</sec>
+          <nanosec>0</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_writer profile_name="/parameter_events">
+      <times>
+        <heartbeatPeriod>
+          <sec>3</sec>
+          <nanosec>0</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_writer profile_name="/rosout">
+      <times>
+        <heartbeatPeriod>
+          <sec>3</sec>
+          <nanosec>0</nanosec>
         </heartbeatPeriod>
       </times>
     </data_writer>

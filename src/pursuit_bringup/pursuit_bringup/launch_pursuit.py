@@ -21,7 +21,7 @@ from pathlib import Path
 from .cli_types import int_at_least, positive_number
 from .launch_processes import ProcessGroup
 from .options import parse_run_args
-from .params_file import group_timeouts, node_parameters, write_params_file
+from .params_file import group_timeouts, node_parameters, startup_timeout, write_params_file
 from .ros_progress import ProgressLine
 from .run_config import RunConfig
 
@@ -32,7 +32,8 @@ def _extra_options(parser) -> None:
     parser.add_argument("--out", default=None,
                         help="run folder (default runs/<timestamp> under the repo)")
     parser.add_argument("--timeout", type=positive_number, default=None,
-                        help="wall-clock limit in s (default: 60 + 0.2 s per tick)")
+                        help="wall-clock limit in s (default: the world's start-up wait, 60 s "
+                             "or 2.5 s a process if longer, + 0.2 s per tick)")
     parser.add_argument("--no-record", action="store_true", help="skip the rosbag2 bag")
     parser.add_argument("--robots-per-process", type=int_at_least(1), default=1, metavar="N",
                         help="robots per process, on one executor (default 1: one each)")
@@ -94,6 +95,35 @@ def _commands(root: Path, config: RunConfig, folder: Path, params: Path,
     return out
 
 
+LOCALHOST_REACH = 32  # participants rmw_fastrtps's LOCALHOST discovery range reaches
+PROFILE_VARIABLES = ("FASTDDS_DEFAULT_PROFILES_FILE", "FASTRTPS_DEFAULT_PROFILES_FILE")
+
+
+def discovery_environment(root: Path, participants: int) -> tuple[dict[str, str], str]:
+    """Environment changes for a graph of ``participants`` on this host, and a note.
+
+    With ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, rmw_fastrtps announces a participant
+    only to the first 32 participant indices of the host, so past 32 processes some never
+    discover each other (``config/fastdds_localhost_many.xml`` says what that did). Such
+    a graph gets that profile instead: the same localhost-only discovery, 120 indices.
+    A profile file of the user's own is left alone, with a warning."""
+    config = root / "src" / "pursuit_bringup" / "config"
+    if participants <= LOCALHOST_REACH or os.environ.get(
+            "ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST") != "LOCALHOST" or os.environ.get(
+            "RMW_IMPLEMENTATION", "rmw_fastrtps_cpp") != "rmw_fastrtps_cpp":
+        return {}, ""
+    current = os.environ.get(PROFILE_VARIABLES[0], "")
+    if current not in ("", str(config / "fastdds.xml")):
+        return {}, (f"warning: {participants} participants on LOCALHOST discovery, which "
+                    f"reaches {LOCALHOST_REACH}, and a Fast DDS profile of your own "
+                    f"({current}): some processes may never discover each other")
+    profile = str(config / "fastdds_localhost_many.xml")
+    return ({"ROS_AUTOMATIC_DISCOVERY_RANGE": "SYSTEM_DEFAULT",
+             **{variable: profile for variable in PROFILE_VARIABLES}},
+            f"{participants} participants: localhost discovery past {LOCALHOST_REACH} "
+            f"through {profile}")
+
+
 def _environment() -> dict[str, str]:
     env = dict(os.environ)
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -114,22 +144,28 @@ def run(argv: list[str] | None = None) -> int:
     root = Path(os.environ.get("PURSUIT_ROOT", Path.cwd())).resolve()
     folder = _run_folder(root, args.out)
     summary_path = folder / "summary.json"
+    record = not args.no_record
+    n_robots, per = config.world.n_predators, args.robots_per_process
+    processes = len(_commands(root, config, folder, folder / "params.yaml", record, per))
+    timeouts = {**group_timeouts(per), "startup": startup_timeout(processes)}
     params = write_params_file(folder / "params.yaml",
                                node_parameters(config, PREFIX, summary_path=str(summary_path),
-                                               timeouts=group_timeouts(args.robots_per_process),
-                                               robots_per_process=args.robots_per_process))
+                                               timeouts=timeouts, robots_per_process=per))
     (folder / "config.json").write_text(json.dumps(config.to_dict(), indent=2) + "\n")
-    timeout = args.timeout or 60.0 + 0.2 * config.world.max_ticks
+    timeout = args.timeout or timeouts["startup"] + 0.2 * config.world.max_ticks
+    changes, note = discovery_environment(root, processes + 1)  # + the progress line's node
+    os.environ.update(changes)  # before the progress line's node joins the graph
     group = ProcessGroup(folder / "logs", _environment())
     previous = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
     progress = ProgressLine(config, sys.stdout, view=args.view)
-    print(f"run_pursuit: {config.world.n_predators} robots, {config.world.n_evaders} evaders, "
+    print(f"run_pursuit: {n_robots} robots, {config.world.n_evaders} evaders, "
           f"{config.world.width}x{config.world.height} {config.world.topology}, strategy "
           f"{config.coordinator.strategy}, seed {config.seed} -> {folder}", flush=True)
+    if note:
+        print(f"run_pursuit: {note}", flush=True)
     status = 1
     try:
-        for name, command in _commands(root, config, folder, params, not args.no_record,
-                                       args.robots_per_process):
+        for name, command in _commands(root, config, folder, params, record, per):
             group.start(name, command)
         world = group.members[-1]
         status = _watch(group, world, progress, timeout)
@@ -143,7 +179,7 @@ def run(argv: list[str] | None = None) -> int:
         group.stop_all()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-    status = _finish(folder, status, summary_path, group, record=not args.no_record)
+    status = _finish(folder, status, summary_path, group, record=record)
     if args.out is None:  # runs/latest follows the default run folders only
         _link_latest(folder)
     return status

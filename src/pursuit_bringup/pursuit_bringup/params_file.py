@@ -49,19 +49,35 @@ def group_timeouts(robots_per_process: int) -> dict[str, float]:
     return {} if scale == 1.0 else {k: v * scale for k, v in NESTED_TIMEOUTS.items()}
 
 
+STARTUP_TIMEOUT = 60.0  # s: the world's own default wait for the graph's discovery
+STARTUP_PER_PROCESS = 2.5  # s a process: the wait for graphs of more than 24 processes
+
+
+def startup_timeout(processes: int) -> float:
+    """The world's wait for every robot's discovery, for a graph of ``processes``.
+
+    Processes start one after the other on a small host, each importing rclpy, numpy and
+    scipy and then discovering all the others; measured here (2 cores), 62 processes
+    took longer than the default 60 s, and the world started without the last robots."""
+    return max(STARTUP_TIMEOUT, STARTUP_PER_PROCESS * processes)
+
+
 def node_parameters(config: RunConfig, prefix: str = "/pursuit",
                     timeouts: dict[str, float] | None = None,
                     summary_path: str = "", history_path: str = "",
                     robots_per_process: int = 1) -> dict[str, dict]:
     """Parameters per node name (without the ros__parameters level). ``timeouts`` (s):
     ``action`` (the world's), ``coordinator`` and ``predator`` (their input timeouts),
-    ``input`` (both of those); absent keys keep the nodes' defaults."""
+    ``input`` (both of those), ``startup`` (the world's wait for the graph); absent keys
+    keep the nodes' defaults."""
     timeouts = timeouts or {}
     w = config.world
     world = {**asdict(w), "prefix": prefix, "run_config": json.dumps(config.to_dict()),
              "summary_path": summary_path, "robots_per_process": robots_per_process}
     if "action" in timeouts:
         world["action_timeout"] = float(timeouts["action"])
+    if "startup" in timeouts:
+        world["startup_timeout"] = float(timeouts["startup"])
     coordinator = {**asdict(config.coordinator), "seed": w.seed, "prefix": prefix,
                    "n_predators": w.n_predators,
                    "history_path": history_path}

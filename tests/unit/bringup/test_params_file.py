@@ -5,7 +5,13 @@ from __future__ import annotations
 
 import pytest
 
-from pursuit_bringup.params_file import NESTED_TIMEOUTS, group_timeouts, node_parameters
+from pursuit_bringup.params_file import (
+    NESTED_TIMEOUTS,
+    STARTUP_TIMEOUT,
+    group_timeouts,
+    node_parameters,
+    startup_timeout,
+)
 from pursuit_bringup.run_config import RunConfig
 
 pytestmark = pytest.mark.unit
@@ -28,3 +34,11 @@ def test_grouped_robots_get_longer_waits_in_the_same_order(per_process):
     assert coordinator < robot < world
     assert coordinator == NESTED_TIMEOUTS["coordinator"] * per_process / 10
     assert params["/pursuit/world"]["robots_per_process"] == per_process
+
+
+def test_the_world_waits_longer_for_the_discovery_of_large_graphs():
+    assert startup_timeout(4) == startup_timeout(24) == STARTUP_TIMEOUT
+    assert startup_timeout(62) == 62 * 2.5 > STARTUP_TIMEOUT
+    world = node_parameters(RunConfig(), timeouts={"startup": 155.0})["/pursuit/world"]
+    assert world["startup_timeout"] == 155.0
+    assert "startup_timeout" not in node_parameters(RunConfig())["/pursuit/world"]
