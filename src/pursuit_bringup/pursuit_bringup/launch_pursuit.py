@@ -96,6 +96,10 @@ def _commands(root: Path, config: RunConfig, folder: Path, params: Path,
 
 
 LOCALHOST_REACH = 32  # participants rmw_fastrtps's LOCALHOST discovery range reaches
+# Seconds between two process starts in graphs past LOCALHOST_REACH: 60 Python processes
+# started at once on 2 cores starved Fast DDS's own threads (writers' liveliness lost and
+# back, a robot still not discovered after 155 s); one import at a time keeps them fed.
+START_PACE = 0.5
 PROFILE_VARIABLES = ("FASTDDS_DEFAULT_PROFILES_FILE", "FASTRTPS_DEFAULT_PROFILES_FILE")
 
 
@@ -165,8 +169,10 @@ def run(argv: list[str] | None = None) -> int:
         print(f"run_pursuit: {note}", flush=True)
     status = 1
     try:
+        pace = START_PACE if processes + 1 > LOCALHOST_REACH else 0.0
         for name, command in _commands(root, config, folder, params, record, per):
             group.start(name, command)
+            time.sleep(pace)
         world = group.members[-1]
         status = _watch(group, world, progress, timeout)
     except Interrupted as why:
