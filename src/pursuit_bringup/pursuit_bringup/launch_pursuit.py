@@ -150,11 +150,12 @@ def run(argv: list[str] | None = None) -> int:
     summary_path = folder / "summary.json"
     record = not args.no_record
     n_robots, per = config.world.n_predators, args.robots_per_process
-    processes = len(_commands(root, config, folder, folder / "params.yaml", record, per))
+    commands = _commands(root, config, folder, folder / "params.yaml", record, per)
+    processes = len(commands)
     timeouts = {**group_timeouts(per), "startup": startup_timeout(processes)}
-    params = write_params_file(folder / "params.yaml",
-                               node_parameters(config, PREFIX, summary_path=str(summary_path),
-                                               timeouts=timeouts, robots_per_process=per))
+    write_params_file(folder / "params.yaml",
+                      node_parameters(config, PREFIX, summary_path=str(summary_path),
+                                      timeouts=timeouts, robots_per_process=per))
     (folder / "config.json").write_text(json.dumps(config.to_dict(), indent=2) + "\n")
     timeout = args.timeout or timeouts["startup"] + 0.2 * config.world.max_ticks
     changes, note = discovery_environment(root, processes + 1)  # + the progress line's node
@@ -170,7 +171,7 @@ def run(argv: list[str] | None = None) -> int:
     status = 1
     try:
         pace = START_PACE if processes + 1 > LOCALHOST_REACH else 0.0
-        for name, command in _commands(root, config, folder, params, record, per):
+        for name, command in commands:
             group.start(name, command)
             time.sleep(pace)
         world = group.members[-1]
