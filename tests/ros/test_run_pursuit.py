@@ -69,3 +69,22 @@ def test_ctrl_c_stops_every_process_and_closes_the_bag(tmp_path):
     assert "interrupted" in stderr
     assert leftovers(str(tmp_path)) == []
     assert "/pursuit/world_state" in read_bag(out / "bag")
+
+
+def test_a_graph_past_localhost_reach_discovers_every_robot(tmp_path):
+    """34 robots: 37 participants with the launcher's own, past the 32 indices that
+    LOCALHOST discovery reaches. Without the switch to fastdds_localhost_many.xml the
+    robots past index 31 never meet the world (started last): it starts without them
+    and the run counts partial inputs and missed actions."""
+    out = tmp_path / "run"
+    options = ["--predators", "34", "--seed", "2", "--ticks", "15"]
+    result = subprocess.run([str(ROOT / "scripts" / "run_pursuit.sh"), *options, "--no-record",
+                             "--out", str(out)], capture_output=True, text=True, timeout=400,
+                            check=False)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "localhost discovery past 32" in result.stdout
+    assert leftovers(str(tmp_path)) == []
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["faults"] == {} and summary["missed_actions"] == 0, summary["faults"]
+    _, config = parse_run_args("test", options)
+    assert comparable(summary) == comparable(run_headless(config))
