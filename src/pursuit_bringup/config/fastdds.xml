@@ -13,10 +13,11 @@
   Except for ROS's own bookkeeping topics: every participant writes ros_discovery_info
   and every other one reads it, so its writers and readers grow as the square of the
   processes on a host, and a 100 ms heartbeat on each of those pairs is what made 60 robot
-  processes collapse. Measured here (60 idle robot processes and a coordinator of
-  bench/bench_protocol_floor.py, CPU of all their threads over 20 s after start-up):
-  1.75 to 1.80 of the 2 cores with the 100 ms heartbeat on every writer, 0.50 with the
-  profiles below, 0.41 with Fast DDS's defaults everywhere. rmw_fastrtps applies a
+  processes collapse. Measured here (python bench/bench_idle_graph.py: 60 idle robot
+  processes and a coordinator, no ticks, discovery as run_pursuit.sh sets it, CPU of all
+  their threads over 20 s after 120 s): 1.98 of the 2 cores with the 100 ms heartbeat on
+  every writer, 0.73 with the profiles below, 0.67 with Fast DDS's defaults everywhere.
+  rmw_fastrtps applies a
   data_writer profile named like a topic to that topic's writers (ros_discovery_info,
   /parameter_events and /rosout below keep Fast DDS's 3 s default).
 -->
