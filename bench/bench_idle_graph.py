@@ -35,7 +35,6 @@ ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "src" / "pursuit_bringup" / "config"
 FLOOR = ROOT / "bench" / "bench_protocol_floor.py"
 VARIANTS = ("stack", "all-100ms", "defaults")
-PROFILE_VARIABLES = ("FASTDDS_DEFAULT_PROFILES_FILE", "FASTRTPS_DEFAULT_PROFILES_FILE")
 sys.path.insert(0, str(ROOT / "tests" / "ros"))
 TICKS_PER_SECOND = os.sysconf("SC_CLK_TCK")
 
@@ -80,7 +79,7 @@ def _machine_idle() -> tuple[int, int]:
 
 
 def measure(robots: int, variant: str, settle: float, window: float, folder: Path) -> dict:
-    from pursuit_bringup.launch_pursuit import discovery_environment
+    from pursuit_bringup.launch_pursuit import PROFILE_VARIABLES, discovery_environment
 
     changes, _ = discovery_environment(ROOT, robots + 1)  # the robots and the coordinator
     base = Path(changes.get(PROFILE_VARIABLES[0], CONFIG / "fastdds.xml"))

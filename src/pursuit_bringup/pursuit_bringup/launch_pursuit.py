@@ -158,7 +158,8 @@ def run(argv: list[str] | None = None) -> int:
                                       timeouts=timeouts, robots_per_process=per))
     (folder / "config.json").write_text(json.dumps(config.to_dict(), indent=2) + "\n")
     timeout = args.timeout or timeouts["startup"] + 0.2 * config.world.max_ticks
-    changes, note = discovery_environment(root, processes + 1)  # + the progress line's node
+    participants = processes + 1  # and the progress line's own node
+    changes, note = discovery_environment(root, participants)
     os.environ.update(changes)  # before the progress line's node joins the graph
     group = ProcessGroup(folder / "logs", _environment())
     previous = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
@@ -170,7 +171,7 @@ def run(argv: list[str] | None = None) -> int:
         print(f"run_pursuit: {note}", flush=True)
     status = 1
     try:
-        pace = START_PACE if processes + 1 > LOCALHOST_REACH else 0.0
+        pace = START_PACE if participants > LOCALHOST_REACH else 0.0
         for name, command in commands:
             group.start(name, command)
             time.sleep(pace)
