@@ -10,7 +10,10 @@ Two scenarios, through the headless runner (``pursuit_bringup.episode``) exactly
   each protocol step (sense, team formation, decide, world) is timed too; with
   ``--profile`` the ticks after the first ``--warm`` run under cProfile and the top
   functions by own time are printed (no JSON then); ``--rows`` times one distance
-  row at 128 x 128 against scipy's ``shortest_path``.
+  row at 128 x 128 against scipy's ``shortest_path``; ``--gc`` plays the scale ticks
+  twice, stepping by hand (the collector as Python sets it) and through ``run()``
+  (what was alive after the first tick frozen), and prints the collector's ms a tick
+  of each (a ``gc.callbacks`` timer).
 
 Prints a line per scenario and one JSON line.
 
@@ -20,6 +23,7 @@ Prints a line per scenario and one JSON line.
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import time
 from dataclasses import replace
@@ -72,17 +76,23 @@ class TimedEpisode(HeadlessEpisode):
         setattr(obj, name, timed)
 
 
-def scale(ticks: int, seed: int, parts: bool) -> dict:
+def scale(ticks: int, seed: int, parts: bool, by_hand: bool = False) -> dict:
+    """The scale ticks through ``HeadlessEpisode.run`` (``by_hand``: ``step()`` in a
+    loop, without its collector setting)."""
     config = RunConfig().with_world(seed=seed, **SCALE)
     config = replace(config, world=replace(config.world, max_ticks=ticks))
     start = time.perf_counter()
     episode = (TimedEpisode if parts else HeadlessEpisode)(config)
     episode.brains[0].context.model  # noqa: B018 - the set-up includes every table
     build = time.perf_counter() - start
-    start = time.perf_counter()
-    while not episode.done:
-        episode.step()
-    seconds = time.perf_counter() - start
+    if by_hand:
+        start = time.perf_counter()
+        while not episode.done:
+            episode.step()
+        seconds = time.perf_counter() - start
+    else:
+        episode.run()
+        seconds = episode.wall_seconds
     played = episode.world.tick
     out = {"scenario": "scale", "grid": "128x128", "predators": SCALE["n_predators"],
            "evaders": SCALE["n_evaders"], "seed": seed, "ticks": played,
@@ -92,6 +102,37 @@ def scale(ticks: int, seed: int, parts: bool) -> dict:
            "goal_met": played / seconds >= SCALE_GOAL}
     if parts:
         out["ms_per_tick"] = {k: round(v / played * 1e3, 1) for k, v in episode.parts.items()}
+    return out
+
+
+def collector(ticks: int, seed: int) -> dict:
+    """The scale ticks stepped by hand and through ``run()``, the collector's time of
+    each (every collection, and the full ones apart)."""
+    clock, spent, started = time.perf_counter, {}, {}
+
+    def timer(phase: str, info: dict) -> None:
+        if phase == "start":
+            started["at"] = clock()
+            return
+        took = clock() - started["at"]
+        spent["all"] = spent.get("all", 0.0) + took
+        spent["n"] = spent.get("n", 0) + 1
+        if info["generation"] == 2:
+            spent["full"] = spent.get("full", 0.0) + took
+
+    out = {}
+    gc.callbacks.append(timer)
+    try:
+        for name, by_hand in (("by_hand", True), ("run", False)):
+            spent.clear()
+            r = scale(ticks, seed, False, by_hand=by_hand)
+            out[name] = {"ticks_per_s": r["ticks_per_s"], "ticks": r["ticks"],
+                         "gc_ms_per_tick": round(spent.get("all", 0.0) / r["ticks"] * 1e3, 1),
+                         "full_gc_ms_per_tick":
+                             round(spent.get("full", 0.0) / r["ticks"] * 1e3, 1),
+                         "collections_per_tick": round(spent.get("n", 0) / r["ticks"], 1)}
+    finally:
+        gc.callbacks.remove(timer)
     return out
 
 
@@ -141,7 +182,17 @@ def main() -> None:
     parser.add_argument("--profile", action="store_true", help="scale: cProfile the ticks")
     parser.add_argument("--warm", type=int, default=5, help="profile: ticks before it")
     parser.add_argument("--rows", action="store_true", help="time one distance row")
+    parser.add_argument("--gc", action="store_true",
+                        help="scale: the collector's cost, stepped by hand against run()")
     args = parser.parse_args()
+    if args.gc:
+        r = collector(args.ticks, 0)
+        for name, v in r.items():
+            print(f"scale, {name:8s}: {v['ticks_per_s']:.2f} ticks/s; collector "
+                  f"{v['gc_ms_per_tick']} ms a tick ({v['collections_per_tick']} collections, "
+                  f"full ones {v['full_gc_ms_per_tick']} ms)")
+        print(json.dumps({"bench": "headless_gc"} | r))
+        return
     if args.rows:
         r = rows(200, 0)
         print(f"one distance row at {r['cells']} cells: {r['distance_row_ms']} ms "

@@ -14,8 +14,10 @@ the trajectory of the same run over ROS:
 
 from __future__ import annotations
 
+import gc
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -154,13 +156,21 @@ class HeadlessEpisode:
                 brain.record_capture(event.evader_id, ended)
 
     def run(self, progress: Callable[[HeadlessEpisode], None] | None = None) -> dict[str, Any]:
+        """Step to the end. The first tick builds the map's lazy tables; the rest run
+        with every object alive by then frozen (``frozen_after_set_up``)."""
         started = time.perf_counter()
-        while not self.done:
-            self.step()
-            if progress is not None:
-                progress(self)
+        if not self.done:
+            self._step_and_report(progress)
+        with frozen_after_set_up():
+            while not self.done:
+                self._step_and_report(progress)
         self.wall_seconds = time.perf_counter() - started
         return self.summary()
+
+    def _step_and_report(self, progress: Callable[[HeadlessEpisode], None] | None) -> None:
+        self.step()
+        if progress is not None:
+            progress(self)
 
     def summary(self) -> dict[str, Any]:
         offline = [i for i, up in enumerate(self.world.online) if not up]
@@ -176,6 +186,24 @@ class HeadlessEpisode:
         self._log_cells()
         self.log.teams.append({e: list(m) for e, m in teams.items()})
         self.log.captures.extend(c.to_dict() for c in result.captures)
+
+
+@contextmanager
+def frozen_after_set_up() -> Iterator[None]:
+    """``gc.freeze()`` for the duration, ``gc.unfreeze()`` after.
+
+    A large map's tables (sight sets, neighbour tuples, cached rows) and the robots'
+    state are tens of thousands of long-lived containers that every full collection
+    walks again: at 128 x 128 with 512 robots the collector took some 38 ms of a
+    290 ms tick, 14 ms with them frozen (``bench/bench_headless.py --gc``). Unfrozen
+    at the end, so a process that runs many episodes still frees each one. Results do
+    not depend on it: nothing in the cores runs on collection.
+    """
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
 
 
 def run_headless(config: RunConfig) -> dict[str, Any]:
