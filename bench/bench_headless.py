@@ -28,7 +28,7 @@ import json
 import time
 from dataclasses import replace
 
-from pursuit_bringup.episode import HeadlessEpisode
+from pursuit_bringup.episode import HeadlessEpisode, frozen_after_set_up
 from pursuit_bringup.run_config import RunConfig
 
 SCALE = {"width": 128, "height": 128, "n_predators": 512, "n_evaders": 128}
@@ -165,10 +165,11 @@ def profile(ticks: int, warm: int, seed: int) -> None:
     for _ in range(warm):
         episode.step()
     profiler = cProfile.Profile()
-    profiler.enable()
-    for _ in range(ticks):
-        episode.step()
-    profiler.disable()
+    with frozen_after_set_up():  # as run() plays every tick after the first
+        profiler.enable()
+        for _ in range(ticks):
+            episode.step()
+        profiler.disable()
     print(f"scale scenario, ticks {warm + 1}..{warm + ticks} under cProfile:")
     pstats.Stats(profiler).sort_stats("tottime").print_stats(20)
 

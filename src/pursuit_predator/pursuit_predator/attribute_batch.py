@@ -53,14 +53,15 @@ def _one_model(group: list[AttributeRequest]) -> list[AttributeColumns]:
     """Every (robot, remembered evader) pair of the group as one flat array per field,
     robot after robot, then cut back into each robot's columns."""
     model = group[0].model
-    p, rows = model.params, model.grid.distance_rows
-    evaders = _evaders_per_known(group, rows)
-    paths: list[int] = []
-    for r in group:
-        cell = r.cell
-        paths.extend([row[cell] for row in evaders[id(r.known)][2]])
+    p = model.params
+    evaders = _evaders_per_known(group)
     counts = [len(evaders[id(r.known)][0]) for r in group]
-    path = np.array(paths, dtype=np.int64)
+    robot_cells = np.repeat(np.array([r.cell for r in group], dtype=np.int64), counts)
+    evader_cells = np.array([c for r in group for c in evaders[id(r.known)][1]],
+                            dtype=np.int64)
+    # From the evaders' rows (the graph is symmetric): a few rows serve every robot.
+    path = model.grid.pair_lengths(evader_cells, robot_cells)
+    paths = path.tolist()
     reachable = path != UNREACHABLE
     cab = np.where(reachable, _clip01(1.0 - path / model.diameter), 0.0)
     beta = np.repeat([p.beta_busy if r.busy else p.beta_spare for r in group], counts)
@@ -68,9 +69,6 @@ def _one_model(group: list[AttributeRequest]) -> list[AttributeColumns]:
     steps = np.where(reachable, path, model.diameter)
     penalties = np.repeat(np.array([r.penalties for r in group], dtype=np.float64), counts)
     cost = p.step_cost * steps + p.comm_cost + penalties
-    robot_cells = np.repeat(np.array([r.cell for r in group], dtype=np.int64), counts)
-    evader_cells = np.array([c for r in group for c in evaders[id(r.known)][1]],
-                            dtype=np.int64)
     force = forces_flat(model.field, robot_cells, evader_cells)
     f, c, el, co = force.tolist(), cab.tolist(), eli.tolist(), cost.tolist()
     out, at = [], 0
@@ -82,14 +80,13 @@ def _one_model(group: list[AttributeRequest]) -> list[AttributeColumns]:
     return out
 
 
-def _evaders_per_known(group: list[AttributeRequest], rows) -> dict[int, tuple]:
-    """id(known) -> (evader ids, their cells, their distance rows), once per distinct
-    memory (robots with the same memory share one ``known`` tuple)."""
+def _evaders_per_known(group: list[AttributeRequest]) -> dict[int, tuple]:
+    """id(known) -> (evader ids, their cells), once per distinct memory (robots with
+    the same memory share one ``known`` tuple)."""
     out: dict[int, tuple] = {}
     for r in group:
         if id(r.known) not in out:
-            cells = [s.cell for s in r.known]
-            out[id(r.known)] = ([s.evader_id for s in r.known], cells, [rows[c] for c in cells])
+            out[id(r.known)] = ([s.evader_id for s in r.known], [s.cell for s in r.known])
     return out
 
 

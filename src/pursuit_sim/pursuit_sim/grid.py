@@ -291,6 +291,27 @@ class Grid:
     def distance(self, a: int, b: int) -> int:
         return int(self.distance_rows[a][b])
 
+    def pair_lengths(self, sources: np.ndarray, targets: np.ndarray) -> np.ndarray:
+        """The path length of every pair ``(sources[k], targets[k])`` (int64), the
+        numbers of ``distance_rows``: one numpy read per distinct source instead of one
+        Python look-up per pair (55,000 pairs, some 130 sources, a 512-robot tick)."""
+        sources = np.asarray(sources, dtype=np.int64)
+        targets = np.asarray(targets, dtype=np.int64)
+        if self.n_cells <= EAGER_CELLS:  # the table exists: its rows are the tuples
+            return self.distance_table[sources, targets].astype(np.int64)
+        out = np.empty(sources.size, dtype=np.int64)
+        order = np.argsort(sources, kind="stable")
+        by_source = sources[order]
+        cuts = (np.flatnonzero(by_source[1:] != by_source[:-1]) + 1).tolist()
+        rows = self.distance_rows
+        for start, end in zip([0, *cuts], [*cuts, sources.size], strict=True):
+            if start == end:
+                continue
+            pairs = order[start:end]
+            row = np.frombuffer(rows[int(by_source[start])], dtype=np.int32)
+            out[pairs] = row[targets[pairs]]
+        return out
+
     def step_towards(self, cell: int, goal: int, avoid: frozenset[int] = frozenset()) -> int:
         """The action whose free target is closest (by path) to ``goal``.
 

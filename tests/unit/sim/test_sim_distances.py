@@ -75,3 +75,18 @@ def _undirected_table_row(grid: Grid, cell: int) -> list[int]:
 
 def test_a_map_without_free_cells_has_diameter_zero():
     assert Grid(np.ones((3, 4), dtype=bool)).diameter == 0
+
+
+@pytest.mark.parametrize("width, height", [(12, 9), (80, 70)])  # all rows up front; on demand
+def test_pair_lengths_read_the_rows(width, height):
+    grid = _grid(3, width, height, 0.2, "torus")
+    rng = np.random.default_rng(5)
+    sources = rng.choice(grid.n_cells, 300)  # obstacle cells too: UNREACHABLE but to itself
+    sources[:100] = sources[0]  # repeated sources share one row
+    targets = rng.choice(grid.n_cells, 300)
+    got = grid.pair_lengths(sources, targets)
+    assert got.dtype == np.int64
+    pairs = zip(sources, targets, strict=True)
+    assert got.tolist() == [grid.distance_rows[s][t] for s, t in pairs]
+    none = np.array([], dtype=np.int64)
+    assert grid.pair_lengths(none, none).size == 0
