@@ -25,7 +25,7 @@ from pursuit_coordinator.attribute_table import AttributeTable
 from pursuit_coordinator.attributes import Team
 from pursuit_coordinator.coordinator import Coordinator
 from pursuit_coordinator.evaders import EvaderRegistry, EvaderReport, coordinator_rng
-from pursuit_predator.attribute_batch import columns_for_requests
+from pursuit_predator.attribute_batch import lazy_columns_for_requests
 from pursuit_predator.brain import MapContext, PredatorBrain
 from pursuit_predator.memory import Sighting
 from pursuit_predator.qlearning.loader import build_motion, load_motion_policy
@@ -135,11 +135,11 @@ class HeadlessEpisode:
         return result
 
     def sense_attributes(self, tick: int, online: Sequence[int]) -> AttributeTable:
-        """Every online robot's attributes, computed together (``attribute_batch``)
-        and handed over as columns: the coordinator builds the few records it reads
-        (the same values the ROS node copies from each robot's message)."""
+        """Every online robot's attributes, handed over as columns computed when read
+        (``attribute_batch.lazy_columns_for_requests``): the coordinator reads the few
+        it needs (the same values the ROS node copies from each robot's message)."""
         requests = [self.brains[i].attribute_request(tick) for i in online]
-        return AttributeTable(columns_for_requests(requests))
+        return AttributeTable(lazy_columns_for_requests(requests))
 
     def deliver_captures(self, result: TickResult) -> None:
         """Step 0 of the next tick: every party learns of the captures.

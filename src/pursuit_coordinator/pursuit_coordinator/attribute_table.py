@@ -3,7 +3,8 @@
 The coordinator reads attributes by key, ``(predator id, evader id)``, and only for
 the waiting evaders and the available robots. In one process (the headless runner)
 the robots' columns can be handed over as they are: a record is built when it is read,
-instead of 55,000 records a tick at 512 robots being built, copied and collected.
+instead of 55,000 records a tick at 512 robots being built, copied and collected (and
+the headless runner's columns compute their values only then as well).
 """
 
 from __future__ import annotations
@@ -15,16 +16,16 @@ from .attributes import PredatorAttributes
 
 
 class Columns(Protocol):
-    """One robot's attributes, one list per field (``AttributeColumns`` of the robot)."""
+    """One robot's attributes by position in ``evader_ids`` (``AttributeColumns`` of
+    the robot, or ``LazyColumns``, which computes them when read)."""
 
     predator_id: int
     busy: bool
     evader_ids: Sequence[int]
-    force: Sequence[float]
-    cab: Sequence[float]
-    eli: Sequence[float]
-    path_length: Sequence[int]
-    cost: Sequence[float]
+
+    def values(self, k: int) -> tuple[float, float, float, int, float]:
+        """(force, cab, eli, path length, cost) for ``evader_ids[k]``."""
+        ...
 
 
 class AttributeTable(Mapping[tuple[int, int], PredatorAttributes]):
@@ -56,8 +57,9 @@ class AttributeTable(Mapping[tuple[int, int], PredatorAttributes]):
         if found is None:
             return default
         c, k = found
-        return PredatorAttributes(c.predator_id, c.evader_ids[k], c.force[k], c.cab[k],
-                                  c.eli[k], c.path_length[k], c.cost[k], c.busy)
+        force, cab, eli, path_length, cost = c.values(k)
+        return PredatorAttributes(c.predator_id, c.evader_ids[k], force, cab, eli, path_length,
+                                  cost, c.busy)
 
     def __getitem__(self, key: tuple[int, int]) -> PredatorAttributes:
         record = self.get(key)

@@ -8,6 +8,11 @@ value is the same elementwise IEEE operation on the same operands as in
 ``columns_for_evaders`` (no reduction, so no summation order), hence the same floats:
 masked entries are computed and then discarded instead of left out, and
 ``math.hypot`` of the integer offsets is read from a table of ``math.hypot`` itself.
+
+The headless runner hands its coordinator ``lazy_columns_for_requests``: the same
+values, computed per evader when first read. The coordinator reads only the waiting
+evaders', so at 512 robots the other evaders' whole distance rows (about 80 a tick,
+one per evader seen at a new cell) are never computed for the attributes.
 """
 
 from __future__ import annotations
@@ -53,24 +58,15 @@ def _one_model(group: list[AttributeRequest]) -> list[AttributeColumns]:
     """Every (robot, remembered evader) pair of the group as one flat array per field,
     robot after robot, then cut back into each robot's columns."""
     model = group[0].model
-    p = model.params
     evaders = _evaders_per_known(group)
     counts = [len(evaders[id(r.known)][0]) for r in group]
     robot_cells = np.repeat(np.array([r.cell for r in group], dtype=np.int64), counts)
     evader_cells = np.array([c for r in group for c in evaders[id(r.known)][1]],
                             dtype=np.int64)
-    # From the evaders' rows (the graph is symmetric): a few rows serve every robot.
-    path = model.grid.pair_lengths(evader_cells, robot_cells)
-    paths = path.tolist()
-    reachable = path != UNREACHABLE
-    cab = np.where(reachable, _clip01(1.0 - path / model.diameter), 0.0)
-    beta = np.repeat([p.beta_busy if r.busy else p.beta_spare for r in group], counts)
-    eli = _clip01(p.alpha * cab + beta)
-    steps = np.where(reachable, path, model.diameter)
+    busy = np.repeat(np.array([r.busy for r in group], dtype=bool), counts)
     penalties = np.repeat(np.array([r.penalties for r in group], dtype=np.float64), counts)
-    cost = p.step_cost * steps + p.comm_cost + penalties
-    force = forces_flat(model.field, robot_cells, evader_cells)
-    f, c, el, co = force.tolist(), cab.tolist(), eli.tolist(), cost.tolist()
+    f, c, el, paths, co = (v.tolist() for v in
+                           _pair_values(model, robot_cells, evader_cells, busy, penalties))
     out, at = [], 0
     for r, n in zip(group, counts, strict=True):
         end = at + n
@@ -78,6 +74,102 @@ def _one_model(group: list[AttributeRequest]) -> list[AttributeColumns]:
                                     c[at:end], el[at:end], paths[at:end], co[at:end]))
         at = end
     return out
+
+
+def _pair_values(model: AttributeModel, robot_cells: np.ndarray, evader_cells: np.ndarray,
+                 busy: np.ndarray, penalties: np.ndarray) -> tuple[np.ndarray, ...]:
+    """(force, cab, eli, path length, cost) of every pair k: the robot at
+    ``robot_cells[k]`` (its ``busy`` and ``penalties``) and the evader remembered at
+    ``evader_cells[k]``; the operations of ``columns_for_evaders``, pair by pair."""
+    p = model.params
+    # From the evaders' rows (the graph is symmetric): a few rows serve every robot.
+    path = model.grid.pair_lengths(evader_cells, robot_cells)
+    reachable = path != UNREACHABLE
+    cab = np.where(reachable, _clip01(1.0 - path / model.diameter), 0.0)
+    beta = np.where(busy, p.beta_busy, p.beta_spare).astype(np.float64)
+    eli = _clip01(p.alpha * cab + beta)
+    steps = np.where(reachable, path, model.diameter)
+    cost = p.step_cost * steps + p.comm_cost + penalties
+    force = forces_flat(model.field, robot_cells, evader_cells)
+    return force, cab, eli, path, cost
+
+
+def lazy_columns_for_requests(requests: Sequence[AttributeRequest]) -> list[LazyColumns]:
+    """The columns of ``columns_for_requests`` with each robot's evader ids now and the
+    values on first read, an evader's for every robot that remembers it at once.
+
+    A coordinator in the same process reads only the waiting evaders' values (about
+    8 of 128 evaders a tick at 512 robots), so the other evaders' rows and arithmetic
+    are never done; the values read are the same numbers, by the same operations."""
+    blocks: dict[int, EvaderBlocks] = {}
+    out = []
+    for r in requests:
+        batch = blocks.get(id(r.model))
+        if batch is None:
+            batch = blocks[id(r.model)] = EvaderBlocks(r.model)
+        out.append(batch.add(r))
+    return out
+
+
+@dataclass(frozen=True, slots=True)
+class LazyColumns:
+    """One robot's evader ids; ``values(k)`` computes (once per evader, for every
+    robot of the batch) the attributes of evader ``evader_ids[k]``."""
+
+    predator_id: int
+    busy: bool
+    evader_ids: list[int]
+    batch: EvaderBlocks
+    index: int  # of the robot in its batch
+
+    def values(self, k: int) -> tuple[float, float, float, int, float]:
+        """(force, cab, eli, path length, cost) for ``evader_ids[k]``."""
+        return self.batch.values(self.index, self.evader_ids[k])
+
+
+class EvaderBlocks:
+    """The requests of one model; per evader, on first read, every remembering
+    robot's values (``_pair_values`` over that evader's pairs)."""
+
+    def __init__(self, model: AttributeModel):
+        self.model = model
+        self._requests: list[AttributeRequest] = []
+        self._ids: dict[int, list[int]] = {}  # id(known) -> its evader ids
+        self._cells: dict[int, dict[int, int]] | None = None  # id(known) -> eid -> cell
+        self._blocks: dict[int, dict[int, tuple]] = {}  # eid -> robot index -> values
+
+    def add(self, request: AttributeRequest) -> LazyColumns:
+        ids = self._ids.get(id(request.known))
+        if ids is None:
+            ids = self._ids[id(request.known)] = [s.evader_id for s in request.known]
+        self._requests.append(request)
+        return LazyColumns(request.predator_id, request.busy, ids, self,
+                           len(self._requests) - 1)
+
+    def values(self, robot: int, evader_id: int) -> tuple[float, float, float, int, float]:
+        block = self._blocks.get(evader_id)
+        if block is None:
+            block = self._blocks[evader_id] = self._block(evader_id)
+        return block[robot]
+
+    def _block(self, evader_id: int) -> dict[int, tuple]:
+        if self._cells is None:
+            self._cells = {}
+            for r in self._requests:
+                if id(r.known) not in self._cells:
+                    self._cells[id(r.known)] = {s.evader_id: s.cell for s in r.known}
+        robots, cells = [], []
+        for k, r in enumerate(self._requests):
+            cell = self._cells[id(r.known)].get(evader_id)
+            if cell is not None:
+                robots.append(k)
+                cells.append(cell)
+        chosen = [self._requests[k] for k in robots]
+        values = _pair_values(
+            self.model, np.array([r.cell for r in chosen], dtype=np.int64),
+            np.array(cells, dtype=np.int64), np.array([r.busy for r in chosen], dtype=bool),
+            np.array([r.penalties for r in chosen], dtype=np.float64))
+        return dict(zip(robots, zip(*(v.tolist() for v in values), strict=True), strict=True))
 
 
 def _evaders_per_known(group: list[AttributeRequest]) -> dict[int, tuple]:

@@ -194,6 +194,10 @@ class AttributeColumns:
     path_length: list[int]
     cost: list[float]
 
+    def values(self, k: int) -> tuple[float, float, float, int, float]:
+        """(force, cab, eli, path length, cost) for ``evader_ids[k]``."""
+        return self.force[k], self.cab[k], self.eli[k], self.path_length[k], self.cost[k]
+
     def records(self) -> list[RobotAttributes]:
         pid, busy = self.predator_id, self.busy
         return [RobotAttributes(pid, e, f, c, el, n, co, busy)

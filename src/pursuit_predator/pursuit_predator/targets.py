@@ -245,5 +245,7 @@ def _assign_all(grid: Grid, teams: Mapping[int, Sequence[int]],
 def _member(scene: Scene, pid: int, eid: int) -> Member:
     cell = scene.predator_cells[pid]
     evader = scene.evader_cells[eid]
-    return Member(pid, eid, cell, int(scene.grid.distance_rows[evader][cell]),
+    # A near row: members are mostly a few cells from their evader, whose whole row
+    # the robots' attributes no longer compute in one process (``attribute_batch``).
+    return Member(pid, eid, cell, int(scene.grid.near_rows[evader][cell]),
                   cell in scene.sight.visible_from(evader))
