@@ -223,6 +223,20 @@ class Grid:
         row[order] = np.repeat(np.arange(sizes.size, dtype=np.int32), sizes)
         return row
 
+    def bfs_tree(self, source: int) -> Sequence[int]:
+        """``tree[cell]``: the cell before ``cell`` on one shortest path from ``source``
+        (negative where none: unreachable, or the source itself), by scipy's BFS alone.
+
+        The path length to one cell is then the steps back to the source
+        (``tree_length``): for a few far look-ups that is cheaper than a whole row,
+        whose levels cost twice the search itself. An int32 ``array.array`` (indexing
+        it gives a Python int, 5 times cheaper than a numpy element)."""
+        _, pred = breadth_first_order(self._graph, int(source), directed=True,
+                                      return_predecessors=True)
+        tree = array(_INT32)
+        tree.frombytes(pred.astype(np.int32, copy=False).tobytes())
+        return tree
+
     @cached_property
     def distance_table(self) -> np.ndarray:
         """All-pairs shortest-path lengths over free cells (int32, UNREACHABLE if none).
@@ -328,6 +342,18 @@ class Grid:
             if row[target] < best:
                 best_action, best = action, row[target]
         return best_action
+
+
+def tree_length(tree: Sequence[int], source: int, cell: int) -> int:
+    """The path length from ``source`` to ``cell`` along ``tree`` (``Grid.bfs_tree``
+    of ``source``), UNREACHABLE if none: a BFS tree's paths are shortest paths."""
+    steps = 0
+    while cell != source:
+        cell = tree[cell]
+        if cell < 0:
+            return UNREACHABLE
+        steps += 1
+    return steps
 
 
 class DistanceRows(dict):

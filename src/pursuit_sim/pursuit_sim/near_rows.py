@@ -5,7 +5,9 @@ evader and every tick brings new ones; a whole BFS row (16,384 cells at 128 x 12
 for each was most of a 512-robot tick, while the members asking are mostly a few
 cells away. ``NearRow`` searches level by level from its source only as far as a
 query needs and keeps what it found; a query whose lower bound (the torus-aware
-Manhattan distance) or search passes ``NEAR_LEVELS`` reads the whole row instead.
+Manhattan distance) or search passes ``NEAR_LEVELS`` is answered from one BFS tree of
+the source (scipy's search without the levels, ``Grid.bfs_tree``) by the steps back
+from the cell, unless the source's whole row is cached already.
 
 Exact either way: a level-synchronous search labels a cell at level L only when its
 path length is L (every cell nearer was labelled at an earlier level), over the same
@@ -14,7 +16,7 @@ moves as the distance rows (free cell to free 4-neighbour).
 
 from __future__ import annotations
 
-from .grid import UNREACHABLE, Grid
+from .grid import UNREACHABLE, Grid, tree_length
 
 NEAR_LEVELS = 12  # past this many levels a whole row is cheaper than the search
 NEAR_BUDGET = 4096  # cached near rows kept at most (they are pure functions of the map)
@@ -39,13 +41,14 @@ class NearRow:
     """``row[cell]``: the path length from the source to ``cell`` (UNREACHABLE if
     none), the same number as ``grid.distance_rows[source][cell]``."""
 
-    __slots__ = ("_grid", "_source", "_dist", "_frontier", "_level", "_full")
+    __slots__ = ("_grid", "_source", "_dist", "_frontier", "_level", "_full", "_tree")
 
     def __init__(self, grid: Grid, source: int):
         self._grid = grid
         self._source = source
         # A whole row already computed answers everything (dict.get: no computation).
         self._full = dict.get(grid.distance_rows, source)
+        self._tree = None  # the source's BFS tree, for far look-ups
         self._dist = {source: 0}
         # An obstacle has no moves: nothing but itself is reachable from it.
         self._frontier = [] if grid.blocked_flat[source] else [source]
@@ -63,13 +66,13 @@ class NearRow:
         """Extend the search a level at a time until ``cell`` is labelled, the
         component is exhausted (unreachable) or ``NEAR_LEVELS`` is passed."""
         if _lower_bound(self._grid, self._source, cell) > NEAR_LEVELS:
-            return self._whole()[cell]
+            return self._far(cell)
         neighbours, dist = self._grid._neighbours, self._dist
         frontier, level = self._frontier, self._level
         while cell not in dist and frontier:
             if level >= NEAR_LEVELS:
                 self._frontier, self._level = frontier, level
-                return self._whole()[cell]
+                return self._far(cell)
             level += 1
             nxt = []
             for c in frontier:
@@ -82,9 +85,17 @@ class NearRow:
         d = dist.get(cell)
         return UNREACHABLE if d is None else d  # None: not in the source's component
 
-    def _whole(self):
-        self._full = self._grid.distance_rows[self._source]
-        return self._full
+    def _far(self, cell: int) -> int:
+        """A look-up past the level search: the whole row if one is cached now, else
+        the steps back along the source's BFS tree (kept for the next far look-up)."""
+        whole = dict.get(self._grid.distance_rows, self._source)
+        if whole is not None:
+            self._full = whole
+            return whole[cell]
+        if self._tree is None:
+            self._tree = self._grid.bfs_tree(self._source)
+        d = self._dist[cell] = tree_length(self._tree, self._source, cell)
+        return d
 
 
 def _lower_bound(grid: Grid, a: int, b: int) -> int:

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from scipy.sparse.csgraph import shortest_path
 
 from pursuit_sim import grid as grid_module
-from pursuit_sim.grid import UNREACHABLE, DistanceRows, Grid, _bitset_eccentricity
+from pursuit_sim.grid import UNREACHABLE, DistanceRows, Grid, _bitset_eccentricity, tree_length
 from pursuit_sim.obstacles import generate_obstacles
 
 pytestmark = pytest.mark.unit
@@ -90,3 +90,13 @@ def test_pair_lengths_read_the_rows(width, height):
     assert got.tolist() == [grid.distance_rows[s][t] for s, t in pairs]
     none = np.array([], dtype=np.int64)
     assert grid.pair_lengths(none, none).size == 0
+
+
+@pytest.mark.parametrize("topology", ["torus", "bounded"])
+def test_steps_back_along_the_bfs_tree_give_the_row(topology):
+    grid = _grid(4, 30, 20, 0.3, topology)
+    blocked = int(np.flatnonzero(grid.blocked_flat)[0])
+    for source in [*grid.free_cells[::37].tolist(), blocked]:
+        tree = grid.bfs_tree(source)
+        row = grid.distance_row(source).tolist()
+        assert [tree_length(tree, source, cell) for cell in range(grid.n_cells)] == row
