@@ -126,7 +126,7 @@ def in_front(grid: Grid, member: int, evader: int, heading: int) -> bool:
     ahead = grid.target(evader, heading)
     if ahead < 0:
         return True
-    row = grid.distance_rows[member]
+    row = grid.near_rows[member]  # members change cells every tick: no whole row
     return row[ahead] < row[evader]
 
 
@@ -134,7 +134,7 @@ def interception_point(grid: Grid, member: int, forecast: int, heading: int) -> 
     """The cell ``member`` should head for to meet an evader at c^ = ``forecast`` that
     keeps ``heading``; None when the lane ends (obstacle, border) or closes on itself
     before one exists. See the module docstring for the rule."""
-    row = grid.distance_rows[member]
+    row = grid.near_rows[member]
     cell, seen, j = forecast, {forecast}, 0
     while True:
         ahead = grid.target(cell, heading)
@@ -159,7 +159,7 @@ def plan_intercepts(grid: Grid, teams: Mapping[int, Sequence[int]],
     """
     targets: dict[int, int] = {}
     commits: dict[int, tuple[int, int]] = {}
-    rows = grid.distance_rows
+    rows = grid.near_rows  # from members' cells, new every tick: no whole rows
     taken: set[int] = set()
     for eid in sorted(teams):
         if eid not in forecasts or eid not in evader_cells:
