@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pursuit_sim.grid import ACTIONS, STAY, Grid
+from pursuit_sim.grid import ACTIONS, STAY, UNREACHABLE, Grid
 from pursuit_sim.perception import SightTable
 
 from .greedy import step_towards
@@ -148,37 +148,86 @@ class ExpectationMap:
 
         None when every cell is 0 (nothing left to search).
         """
-        state, grid = self._state, self.grid
-        if state.values.flags.writeable:  # a scene set by hand: it may change in place
-            richest = _richest(grid, state.values[:-1])
-        else:
-            richest = _LAST_RICHEST.get((grid, state), lambda: _richest(grid, state.values[:-1]))
+        richest = self._richest()
         if richest is None:
             return None
-        labels, first = richest
-        label = int(labels[origin])
-        return label if label >= 0 else first  # none reachable: the lowest index
+        label = richest.labels[origin]
+        return label if label >= 0 else richest.first  # none reachable: the lowest index
+
+    def lengths_to(self, goal: int) -> RichestRow:
+        """Path lengths from ``goal``, a richest cell (``richest_cell``), for
+        ``step_towards``: read off this tick's search from all richest cells where
+        ``goal`` is the cell's label, else asked of the grid's near rows."""
+        richest = self._richest()
+        if richest is None:
+            raise ValueError("no richest cell: every cell is 0")
+        return RichestRow(self.grid, goal, richest)
+
+    def _richest(self) -> Richest | None:
+        state, grid = self._state, self.grid
+        if state.values.flags.writeable:  # a scene set by hand: it may change in place
+            return _richest(grid, state.values[:-1])
+        return _LAST_RICHEST.get((grid, state), lambda: _richest(grid, state.values[:-1]))
 
 
-_LAST_RICHEST: LastCall[tuple[np.ndarray, int] | None] = LastCall()
+@dataclass(frozen=True)
+class Richest:
+    """One tick's search from every richest cell at once: per cell its label (the
+    nearest richest cell, ties to the lowest index; -1 if none reachable) and the path
+    length to it; ``first`` is the lowest richest cell. Lists: read element by element."""
+
+    labels: list[int]
+    levels: list[int]
+    first: int
 
 
-def _richest(grid: Grid, v: np.ndarray) -> tuple[np.ndarray, int] | None:
-    """(per cell its richest cell, the lowest richest cell), None when v is all 0.
+class RichestRow:
+    """``row[cell]``: the path length from ``goal`` to ``cell``, the number of
+    ``grid.distance_rows[goal][cell]``. Where ``goal`` labels the cell, it is a nearest
+    richest cell, so the search's level is that length; elsewhere (the borders between
+    two richest cells' regions) the near row answers. A searching robot heading for its
+    richest cell stands inside that cell's region, so it seldom needs the near row."""
+
+    __slots__ = ("_grid", "_goal", "_richest", "_near")
+
+    def __init__(self, grid: Grid, goal: int, richest: Richest):
+        self._grid, self._goal, self._richest = grid, goal, richest
+        self._near = None
+
+    def __getitem__(self, cell: int) -> int:
+        if self._richest.labels[cell] == self._goal:
+            return self._richest.levels[cell]
+        if self._near is None:
+            self._near = self._grid.near_rows[self._goal]
+        return self._near[cell]
+
+
+_LAST_RICHEST: LastCall[Richest | None] = LastCall()
+
+
+def _richest(grid: Grid, v: np.ndarray) -> Richest | None:
+    """The search from all richest cells, None when v is all 0.
 
     Every searching robot asks for the richest cell nearest to it; one search from all
-    the richest cells at once (``nearest_labels``) answers them all for the tick,
+    the richest cells at once (``nearest_sources``) answers them all for the tick,
     instead of one distance row per robot cell."""
     top = float(v.max())
     if top <= 0.0:
         return None
     cands = np.flatnonzero(v >= top - 1e-12)
-    return nearest_labels(grid, cands), int(cands[0])
+    labels, levels = nearest_sources(grid, cands)
+    return Richest(labels.tolist(), levels.tolist(), int(cands[0]))
 
 
 def nearest_labels(grid: Grid, sources: np.ndarray) -> np.ndarray:
-    """Per cell, the source nearest to it by path, ties to the lowest source index;
-    -1 where no source is reachable.
+    """``nearest_sources``' labels alone."""
+    return nearest_sources(grid, sources)[0]
+
+
+def nearest_sources(grid: Grid, sources: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(labels, levels): per cell, the source nearest to it by path, ties to the lowest
+    source index, and the path length to it; -1 and UNREACHABLE where no source is
+    reachable.
 
     A breadth-first search from every source at once, one level per loop: a cell
     reached at level L takes the lowest label among the cells of level L - 1 next to
@@ -189,7 +238,11 @@ def nearest_labels(grid: Grid, sources: np.ndarray) -> np.ndarray:
     label = np.full(grid.n_cells, -1, dtype=np.int64)
     frontier = np.unique(np.asarray(sources, dtype=np.int64))
     label[frontier] = frontier
+    level = np.full(grid.n_cells, UNREACHABLE, dtype=np.int64)
+    level[frontier] = 0
+    depth = 0
     while frontier.size:
+        depth += 1
         nxt = moves[frontier]
         lab = np.repeat(label[frontier], nxt.shape[1])
         nxt = nxt.ravel()
@@ -203,7 +256,8 @@ def nearest_labels(grid: Grid, sources: np.ndarray) -> np.ndarray:
         first[1:] = nxt[1:] != nxt[:-1]
         frontier = nxt[first]
         label[frontier] = lab[first]
-    return label
+        level[frontier] = depth
+    return label, level
 
 
 def search_action(expectation: ExpectationMap, cell: int, occupied: Collection[int],
@@ -221,7 +275,8 @@ def search_action(expectation: ExpectationMap, cell: int, occupied: Collection[i
     if fallback and gains[best] < threshold:
         goal = expectation.richest_cell(cell)
         if goal is not None and goal != cell:
-            return step_towards(expectation.grid, cell, goal, hard=occupied)
+            return step_towards(expectation.grid, cell, goal, hard=occupied,
+                                row=expectation.lengths_to(goal))
     return actions[best]
 
 

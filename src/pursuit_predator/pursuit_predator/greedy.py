@@ -20,15 +20,17 @@ from pursuit_sim.grid import ACTIONS, STAY, Grid
 
 
 def step_towards(grid: Grid, cell: int, goal: int, hard: Collection[int] = (),
-                 soft: Collection[int] = ()) -> int:
+                 soft: Collection[int] = (), row: Sequence[int] | None = None) -> int:
     """The action that brings ``cell`` closest (by path) to ``goal``.
 
     Ranking: path distance of the reached cell, then not in ``soft``, then the lowest
-    action number (so every robot computes the same step).
+    action number (so every robot computes the same step). ``row``: the path lengths
+    from ``goal`` if the caller has them (``ExpectationMap.lengths_to``).
     """
     # Lengths to goal (symmetric), searched only around it: goals (a team's targets, a
     # searching robot's richest cell) change from tick to tick.
-    row = grid.near_rows[goal]
+    if row is None:
+        row = grid.near_rows[goal]
     best_action = STAY
     best_key = (row[cell], cell in soft)
     for action in ACTIONS[1:]:

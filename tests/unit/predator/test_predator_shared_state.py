@@ -199,3 +199,26 @@ def test_richest_cell_as_before_on_random_maps():
         for origin in rng.choice(grid.free_cells, size=10).tolist():
             row = grid.distance_rows[origin]
             assert emap.richest_cell(origin) == min(cands, key=row.__getitem__)
+
+
+@pytest.mark.parametrize("topology", ["torus", "bounded"])
+def test_lengths_to_a_richest_cell_are_its_distance_row(topology):
+    world = World(WorldConfig(seed=2, width=20, height=15, topology=topology,
+                              obstacle_ratio=0.3))
+    grid, rng = world.grid, np.random.default_rng(2)
+    emap = ExpectationMap(grid, SightIndex(SightTable(grid, 3.0, True)))
+    for _ in range(6):
+        emap.update(rng.choice(grid.free_cells, size=8, replace=False).tolist())
+        goals = {emap.richest_cell(o) for o in rng.choice(grid.free_cells, size=10).tolist()}
+        for goal in goals:
+            row, want = emap.lengths_to(goal), grid.distance_rows[goal]
+            assert [row[c] for c in range(grid.n_cells)] == list(want)
+
+
+def test_lengths_to_need_a_richest_cell():
+    grid = World(WorldConfig(seed=0, width=12, height=9)).grid
+    emap = ExpectationMap(grid, SightIndex(SightTable(grid, 30.0, True)))
+    emap.update(grid.free_cells[:1].tolist())  # one robot sees the whole map: all 0
+    assert emap.richest_cell(0) is None
+    with pytest.raises(ValueError, match="no richest cell"):
+        emap.lengths_to(0)
