@@ -19,7 +19,7 @@ from pathlib import Path
 BEGIN, END = "<!-- bench:begin -->", "<!-- bench:end -->"
 BENCHES = ("headless", "pettingzoo", "world", "predator", "team_formation", "ros_ticks",
            "ros_sweep")
-OPTIONAL = ("protocol_floor",)  # newer benches: a folder of an older run may lack them
+OPTIONAL = ("protocol_floor", "headless_gc")  # newer: an older run folder may lack them
 
 
 def load(folder: Path) -> dict[str, dict]:
@@ -96,6 +96,14 @@ def render(r: dict[str, dict], folder: Path) -> str:
     parts = scale.get("ms_per_tick", {})
     out += table(["set-up s", "ticks", "ticks/s", *[f"{k} ms/tick" for k in parts]],
                  [[scale["build_s"], scale["ticks"], scale["ticks_per_s"], *parts.values()]])
+    if "headless_gc" in r:
+        gc = r["headless_gc"]
+        out += [f"The collector (`bench_headless.py --gc`, the same ticks twice): stepping by "
+                f"hand {gc['by_hand']['ticks_per_s']} ticks/s, collector "
+                f"{gc['by_hand']['gc_ms_per_tick']} ms a tick (full collections "
+                f"{gc['by_hand']['full_gc_ms_per_tick']}); through `run()`, what was alive "
+                f"after the first tick frozen, {gc['run']['ticks_per_s']} ticks/s, "
+                f"{gc['run']['gc_ms_per_tick']} ms ({gc['run']['full_gc_ms_per_tick']}).", ""]
     return "\n".join(out)
 
 

@@ -35,6 +35,7 @@ run() {  # run NAME ARGS...: one bench, its output kept, its last line as JSON
   tail -n 1 "$out/$name.txt" > "$out/$name.json"
 }
 run headless bench/bench_headless.py --seeds "$seeds" --ticks "$ticks" --parts
+run headless_gc bench/bench_headless.py --gc --ticks "$ticks"
 run pettingzoo bench/bench_pettingzoo.py --steps "$pz" --ours-steps "$steps"
 run world bench/bench_world.py --steps "$steps"
 run predator bench/bench_predator.py --seeds "$seeds"
