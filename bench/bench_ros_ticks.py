@@ -24,6 +24,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import sys
 import tempfile
 from pathlib import Path
@@ -34,10 +35,20 @@ from pursuit_runs import run_pursuit  # noqa: E402  (bench/, beside this script)
 
 
 def multi_process(seed: int, predators: int, extra: tuple[str, ...] = ()) -> dict:
-    with tempfile.TemporaryDirectory() as tmp:
-        return run_pursuit("bench_ros_ticks", Path(tmp) / "run",
-                           ["--no-record", "--seed", str(seed), "--predators", str(predators),
-                            *extra])
+    """One ``run_pursuit.sh`` run; a run with a missed action or a wait that ran out
+    keeps its folder (the nodes' logs say which robot waited for what), others are
+    removed (the writers gone at the episode's end are no fault of the run)."""
+    folder = Path(tempfile.mkdtemp(prefix="bench_ros_ticks-"))
+    summary = run_pursuit("bench_ros_ticks", folder / "run",
+                          ["--no-record", "--seed", str(seed), "--predators", str(predators),
+                           *extra])
+    if summary["missed_actions"] or partial_inputs(summary):
+        print(f"  a run with missed actions or partial inputs ({predators} robots): its "
+              f"logs are kept in "
+              f"{folder / 'run' / 'logs'}", flush=True)
+    else:
+        shutil.rmtree(folder)
+    return summary
 
 
 def in_process(seed: int, predators: int, executor_kind: str) -> dict:
@@ -89,10 +100,7 @@ def sweep(counts: list[int], groups: list[tuple[int, int, dict]], seed: int,
                      "ros_ticks_per_s": round(ros["ticks"] / ros["wall_seconds"], 1),
                      "headless_ticks_per_s": round(base["ticks"] / base["wall_seconds"], 1),
                      "missed_actions": ros["missed_actions"],
-                     # waits that ran out (the coordinator's, a robot's): a reason a
-                     # trajectory can leave the headless one without a missed action
-                     "partial_inputs": sum(ros["faults"].get(k, 0) for k in (
-                         "teams_without_inputs", "partial_input")),
+                     "partial_inputs": partial_inputs(ros),
                      "same_trajectory": ros["trajectory_sha256"] == base["trajectory_sha256"]})
         r = rows[-1]
         print(f"  {n:4d} robots, {per:3d} per process ({r['processes']:3d} processes), "
@@ -102,6 +110,12 @@ def sweep(counts: list[int], groups: list[tuple[int, int, dict]], seed: int,
               f"trajectory: {r['same_trajectory']})",
               flush=True)
     return {"bench": "ros_ticks_sweep", "seed": seed, "max_ticks": max_ticks, "results": rows}
+
+
+def partial_inputs(summary: dict) -> int:
+    """Waits that ran out (the coordinator's, a robot's): a reason a trajectory can
+    leave the headless one without a missed action."""
+    return sum(summary["faults"].get(k, 0) for k in ("teams_without_inputs", "partial_input"))
 
 
 def rate(summaries: list[dict]) -> float:
@@ -114,9 +128,9 @@ def _ints(text: str) -> list[int]:
 
 def _groups(text: str) -> list[tuple[int, int, dict]]:
     """``N:PER[@WxHxE],...``: N robots, PER a process, optionally on a W x H map with E
-    evaders (200 robots capture the default 4 evaders within 3 ticks)."""
+    evaders (200 robots capture the default 4 evaders within 3 ticks); "" for none."""
     out = []
-    for spec in text.split(","):
+    for spec in filter(None, text.split(",")):
         head, _, world = spec.partition("@")
         robots, per = (int(v) for v in head.split(":"))
         extra = {}
