@@ -10,10 +10,10 @@ Two scenarios, through the headless runner (``pursuit_bringup.episode``) exactly
   each protocol step (sense, team formation, decide, world) is timed too; with
   ``--profile`` the ticks after the first ``--warm`` run under cProfile and the top
   functions by own time are printed (no JSON then); ``--rows`` times one distance
-  row at 128 x 128 against scipy's ``shortest_path``; ``--gc`` plays the scale ticks
-  twice, stepping by hand (the collector as Python sets it) and through ``run()``
-  (what was alive after the first tick frozen), and prints the collector's ms a tick
-  of each (a ``gc.callbacks`` timer).
+  row and one BFS tree at 128 x 128 against scipy's ``shortest_path``; ``--gc``
+  plays the scale ticks twice, stepping by hand (the collector as Python sets it) and
+  through ``run()`` (what was alive after the first tick frozen), and prints the
+  collector's ms a tick of each (a ``gc.callbacks`` timer).
 
 Prints a line per scenario and one JSON line.
 
@@ -138,7 +138,8 @@ def collector(ticks: int, seed: int) -> dict:
 
 def rows(count: int, seed: int) -> dict:
     """ms per distance row at 128 x 128: ``Grid.distance_row`` (what the lazy rows use)
-    against scipy's ``shortest_path`` from one source (what the table used)."""
+    and ``Grid.bfs_tree`` (what far near-row look-ups use) against scipy's
+    ``shortest_path`` from one source (what the table used)."""
     from pursuit_sim.world import World
 
     grid = World(RunConfig().with_world(seed=seed, **SCALE).world).grid
@@ -149,10 +150,14 @@ def rows(count: int, seed: int) -> dict:
     ours = (time.perf_counter() - start) / count * 1e3
     start = time.perf_counter()
     for cell in sources:
+        grid.bfs_tree(cell)
+    tree = (time.perf_counter() - start) / count * 1e3
+    start = time.perf_counter()
+    for cell in sources:
         grid._bfs([cell])
     scipy_ms = (time.perf_counter() - start) / count * 1e3
     return {"cells": grid.n_cells, "rows": count, "distance_row_ms": round(ours, 3),
-            "shortest_path_ms": round(scipy_ms, 3)}
+            "bfs_tree_ms": round(tree, 3), "shortest_path_ms": round(scipy_ms, 3)}
 
 
 def profile(ticks: int, warm: int, seed: int) -> None:
@@ -196,8 +201,8 @@ def main() -> None:
         return
     if args.rows:
         r = rows(200, 0)
-        print(f"one distance row at {r['cells']} cells: {r['distance_row_ms']} ms "
-              f"(shortest_path: {r['shortest_path_ms']} ms)")
+        print(f"one distance row at {r['cells']} cells: {r['distance_row_ms']} ms; one BFS "
+              f"tree: {r['bfs_tree_ms']} ms (shortest_path: {r['shortest_path_ms']} ms)")
         print(json.dumps({"bench": "distance_row"} | r))
         return
     if args.profile:
