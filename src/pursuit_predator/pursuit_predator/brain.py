@@ -18,7 +18,7 @@ every tick, in a team or not, for every team, from the shared sightings and pose
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TypeVar
 
@@ -71,6 +71,17 @@ class TeamPlan:
 
 
 _LAST_PLAN: LastCall[TeamPlan] = LastCall()
+_LAST_FIRST_TEAM: LastCall[dict[int, int]] = LastCall()
+
+
+def first_teams(snapshot: Iterable[tuple[int, Sequence[int]]]) -> dict[int, int]:
+    """predator id -> the lowest evader id whose team lists it (once per tick for the
+    robots of a process, instead of each robot scanning every team)."""
+    out: dict[int, int] = {}
+    for eid, members in sorted(snapshot):
+        for pid in members:
+            out.setdefault(pid, eid)
+    return out
 
 
 def poses(predator_cells: Mapping[int, int] | Sequence[int]) -> dict[int, int]:
@@ -194,9 +205,10 @@ class PredatorBrain:
 
     def decide(self, tick: int, teams: Teams) -> tuple[int, int | None]:
         """(action, target cell) for this tick; target None while searching."""
-        self._update_team(tick, teams)
+        snapshot = tuple(zip(teams, map(tuple, teams.values()), strict=True))
+        self._update_team(tick, teams, snapshot)
         known = self.memory.known()
-        plan = self._plan = self._team_plan(tick, teams, known)
+        plan = self._plan = self._team_plan(tick, snapshot, known)
         forecasts, self._committed = plan.forecasts, plan.commits
         in_team = self.team is not None and self.team in self.memory
         every_team = self.motion is not None and self.motion.learning and not self.motion.shared
@@ -226,12 +238,13 @@ class PredatorBrain:
         return self._targets(teams, known, forecasts, intercepts)
 
     # -- helpers -------------------------------------------------------------------------
-    def _team_plan(self, tick: int, teams: Teams, known: Sequence[Sighting]) -> TeamPlan:
+    def _team_plan(self, tick: int, snapshot: tuple[tuple[int, tuple[int, ...]], ...],
+                   known: Sequence[Sighting]) -> TeamPlan:
         """Every team's forecasts, interceptions and targets: a pure function of the
-        shared inputs, so the robots of one process compute it once a tick
-        (``last_call``; the flights advance per robot first, as before)."""
+        shared inputs (``snapshot``: the teams as (evader id, members) pairs), so the
+        robots of one process compute it once a tick (``last_call``; the flights
+        advance per robot first, as before)."""
         self.flights.observe(tick, known)
-        snapshot = tuple(zip(teams, map(tuple, teams.values()), strict=True))
         key = (self.context, self.weights, tick, snapshot, self.predator_cells, known,
                self.flights.flights, self._committed)
         return _LAST_PLAN.get(key, lambda: self._new_plan(tick, dict(snapshot), known))
@@ -267,17 +280,19 @@ class PredatorBrain:
                                p.intercept_after)
 
     def _split_occupied(self, tick: int, known: Sequence[Sighting],
-                        forecasts: Mapping[int, int], pid: int) -> tuple[frozenset, frozenset]:
+                        forecasts: Mapping[int, int], pid: int
+                        ) -> tuple[Collection[int], Collection[int]]:
         """``split_occupied`` for robot ``pid`` against the evaders seen this tick at
-        their forecasts; the cells in id order and the forecasts are this tick's plan's,
-        found once for all robots."""
+        their forecasts; with this tick's plan, the cells in id order and the forecasts
+        are found once for all robots and the two sets are membership tests
+        (``PoseOrder.held``)."""
         if self._plan is None or self._plan.forecasts is not forecasts:
             ahead = [forecasts[s.evader_id] for s in known if s.tick == tick]
             return split_occupied(pid, self.predator_cells, ahead)
         order, ahead = self._plan.once("pose_order", lambda: (
             PoseOrder(self.predator_cells),
-            [forecasts[s.evader_id] for s in known if s.tick == tick]))
-        return order.split(pid, ahead)
+            frozenset(forecasts[s.evader_id] for s in known if s.tick == tick)))
+        return order.held(pid, ahead)
 
     def _capturing_step(self, tick: int, known: Sequence[Sighting],
                         forecasts: Mapping[int, int], avoid: frozenset[int],
@@ -335,24 +350,26 @@ class PredatorBrain:
     def _search(self, tick: int, known: Sequence[Sighting]) -> int:
         """Local-max search; never into a cell held now by another predator or by an
         evader seen this tick (stricter than the hard/soft split: a stall costs little)."""
+        occupied: Collection[int]
         if self._plan is not None:  # this tick's (shared) plan: the same poses and memory
             order, seen = self._plan.once("search_cells", lambda: (
-                PoseOrder(self.predator_cells), [s.cell for s in known if s.tick == tick]))
-            occupied = order.others(self.predator_id)
+                PoseOrder(self.predator_cells),
+                frozenset(s.cell for s in known if s.tick == tick)))
+            occupied = order.others_and(self.predator_id, seen)
         else:
             occupied = {c for pid, c in self.predator_cells.items() if pid != self.predator_id}
-            seen = [s.cell for s in known if s.tick == tick]
-        occupied.update(seen)
+            occupied.update(s.cell for s in known if s.tick == tick)
         p = self.params
         return search_action(self.expectation, self.cell, occupied, p.fallback,
                              p.fallback_threshold)
 
-    def _update_team(self, tick: int, teams: Teams) -> None:
+    def _update_team(self, tick: int, teams: Teams,
+                     snapshot: tuple[tuple[int, tuple[int, ...]], ...]) -> None:
         """Track membership; a team left without a capture of its evader since we joined
         accrues a penalty: the exit penalty if the old team goes on without us, the
         failure penalty if it is gone. Several teams listing us: the lowest evader id."""
-        mine = [eid for eid in sorted(teams) if self.predator_id in teams[eid]]
-        new = mine[0] if mine else None
+        new = _LAST_FIRST_TEAM.get(snapshot, lambda: first_teams(snapshot)).get(
+            self.predator_id)
         old = self.team
         if old == new:
             return

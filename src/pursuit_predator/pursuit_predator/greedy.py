@@ -65,6 +65,22 @@ class PoseOrder:
         items = sorted(predator_cells.items())
         self._ids = [pid for pid, _ in items]
         self._cells = [c for _, c in items]
+        self._lowest: dict[int, int] = {}  # cell -> the lowest id on it
+        self._highest: dict[int, int] = {}  # cell -> the highest id on it
+        for pid, c in items:
+            self._lowest.setdefault(c, pid)
+            self._highest[c] = pid
+
+    def held(self, predator_id: int, evader_cells: frozenset[int]
+             ) -> tuple[HardCells, SoftCells]:
+        """``split`` as membership tests: the same answers without building the two
+        sets of up to 511 cells for every robot (``in`` is all their readers ask)."""
+        return (HardCells(self._highest, predator_id, evader_cells),
+                SoftCells(self._lowest, self._highest, predator_id, evader_cells))
+
+    def others_and(self, predator_id: int, extra: frozenset[int]) -> OtherCells:
+        """``others(predator_id) | extra`` as a membership test."""
+        return OtherCells(self._lowest, self._highest, predator_id, extra)
 
     def _around(self, predator_id: int) -> tuple[list[int], list[int]]:
         """(cells of lower ids, cells of higher ids)."""
@@ -85,6 +101,56 @@ class PoseOrder:
         out = set(lower)
         out.update(higher)
         return out
+
+
+class HardCells:
+    """``c in hard``: an evader's cell or a higher id's (``PoseOrder.held``)."""
+
+    __slots__ = ("_highest", "_pid", "_evaders")
+
+    def __init__(self, highest: Mapping[int, int], pid: int, evaders: frozenset[int]):
+        self._highest, self._pid, self._evaders = highest, pid, evaders
+
+    def __contains__(self, cell: object) -> bool:
+        return cell in self._evaders or self._highest.get(cell, self._pid) > self._pid
+
+    def __or__(self, soft: SoftCells) -> OtherCells:
+        """``hard | soft``: every other robot's cell and the evaders' cells."""
+        return soft.with_evaders()
+
+
+class SoftCells:
+    """``c in soft``: a lower id's cell that is not hard (``PoseOrder.held``)."""
+
+    __slots__ = ("_lowest", "_highest", "_pid", "_evaders")
+
+    def __init__(self, lowest: Mapping[int, int], highest: Mapping[int, int], pid: int,
+                 evaders: frozenset[int]):
+        self._lowest, self._highest, self._pid = lowest, highest, pid
+        self._evaders = evaders
+
+    def __contains__(self, cell: object) -> bool:
+        pid = self._pid
+        return (self._lowest.get(cell, pid) < pid and cell not in self._evaders
+                and self._highest.get(cell, pid) <= pid)
+
+    def with_evaders(self) -> OtherCells:
+        return OtherCells(self._lowest, self._highest, self._pid, self._evaders)
+
+
+class OtherCells:
+    """``c in others | extra``: another robot's cell, or one of ``extra``."""
+
+    __slots__ = ("_lowest", "_highest", "_pid", "_extra")
+
+    def __init__(self, lowest: Mapping[int, int], highest: Mapping[int, int], pid: int,
+                 extra: frozenset[int]):
+        self._lowest, self._highest, self._pid, self._extra = lowest, highest, pid, extra
+
+    def __contains__(self, cell: object) -> bool:
+        pid = self._pid
+        return (cell in self._extra or self._lowest.get(cell, pid) < pid
+                or self._highest.get(cell, pid) > pid)
 
 
 def capturing_step(grid: Grid, cell: int, evaders: Collection[tuple[int, int]],

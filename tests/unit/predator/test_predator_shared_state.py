@@ -222,3 +222,11 @@ def test_lengths_to_need_a_richest_cell():
     assert emap.richest_cell(0) is None
     with pytest.raises(ValueError, match="no richest cell"):
         emap.lengths_to(0)
+
+
+def test_first_teams_gives_each_member_its_lowest_evader():
+    from pursuit_predator.brain import first_teams
+
+    snapshot = ((7, (1, 2)), (3, (2, 5)), (9, ()), (4, (5, 1, 8)))
+    assert first_teams(snapshot) == {2: 3, 5: 3, 1: 4, 8: 4}
+    assert first_teams(()) == {}
