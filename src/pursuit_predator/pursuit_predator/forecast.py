@@ -31,9 +31,14 @@ _LAST_FORECAST: LastCall[dict[int, int]] = LastCall()
 
 def predators_in_radius(sight: SightTable, evader_cell: int,
                         predator_cells: Iterable[int]) -> tuple[int, ...]:
-    """The predator cells the evader at ``evader_cell`` perceives, sorted."""
+    """The predator cells the evader at ``evader_cell`` perceives, sorted (the smaller
+    of the two sets is scanned: at 512 robots the evader's sight is the smaller)."""
     seen = sight.visible_from(evader_cell)
-    return tuple(sorted(c for c in set(predator_cells) if c in seen))
+    predators = predator_cells if isinstance(predator_cells, frozenset) \
+        else frozenset(predator_cells)
+    if len(seen) < len(predators):
+        return tuple(sorted(c for c in seen if c in predators))
+    return tuple(sorted(c for c in predators if c in seen))
 
 
 def forecast_cell(grid: Grid, sight: SightTable, evader_cell: int, evader_type: int,
@@ -71,9 +76,10 @@ def _forecast_all(grid: Grid, sight: SightTable, sightings: Sequence[Sighting],
     cells: dict[int, int] = {s.evader_id: s.cell for s in sightings}
     types: Mapping[int, int] = {s.evader_id: s.evader_type for s in sightings}
     out: dict[int, int] = {}
+    at = frozenset(predators)  # once, not once per evader
     for eid in sorted(cells):
         occupied = [cell for other, cell in cells.items() if other != eid]
-        out[eid] = forecast_cell(grid, sight, cells[eid], types[eid], predators, occupied,
+        out[eid] = forecast_cell(grid, sight, cells[eid], types[eid], at, occupied,
                                  model, weights)
         cells[eid] = out[eid]
     return out
