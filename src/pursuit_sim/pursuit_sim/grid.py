@@ -17,6 +17,8 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import breadth_first_order, shortest_path
 
+from .eccentricity import bitset_eccentricity
+
 STAY, NORTH, EAST, SOUTH, WEST = range(5)
 ACTIONS = (STAY, NORTH, EAST, SOUTH, WEST)
 ACTION_NAMES = ("stay", "north", "east", "south", "west")
@@ -285,7 +287,8 @@ class Grid:
         """The longest shortest path between two connected free cells (0 if none).
 
         Small maps read the table; large ones run one bit-parallel BFS from every free
-        cell at once (``_bitset_eccentricity``), seconds instead of a minute at 128 x 128.
+        cell at once (``eccentricity.bitset_eccentricity``), seconds instead of a minute at
+        128 x 128.
         """
         free = self.free_cells
         if free.size == 0:
@@ -295,7 +298,7 @@ class Grid:
             finite = table[table != UNREACHABLE]
             return int(finite.max()) if finite.size else 0
         moves = np.where(self.blocked_flat[:, None], -1, self._move_table[:, 1:])
-        return _bitset_eccentricity(moves, free, self.n_cells)
+        return bitset_eccentricity(moves, free, self.n_cells)
 
     @cached_property
     def xy(self) -> tuple[tuple[int, int], ...]:
@@ -376,30 +379,3 @@ class DistanceRows(dict):
         row.frombytes(self._grid.distance_row(int(cell)).tobytes())
         self[cell] = row
         return row
-
-
-def _bitset_eccentricity(moves: np.ndarray, free: np.ndarray, n_cells: int) -> int:
-    """The largest BFS depth over all sources in ``free``: one bit per source, 64 per
-    word, every source's frontier advanced together one level per loop (``moves``: the
-    N, E, S, W targets, -1 when blocked or from an obstacle). Exact: a level adds a bit
-    only where that source's BFS reaches a new cell."""
-    words = (free.size + 63) // 64
-    zero = n_cells  # an extra all-zero row stands for "no neighbour"
-    nbr = np.where(moves >= 0, moves, zero)
-    bits = np.arange(free.size)
-    reached = np.zeros((n_cells + 1, words), dtype=np.uint64)
-    reached[free, bits // 64] = np.left_shift(np.uint64(1), (bits % 64).astype(np.uint64))
-    frontier = reached.copy()
-    new = np.empty_like(reached)
-    level = 0
-    while True:
-        np.bitwise_or(frontier[nbr[:, 0]], frontier[nbr[:, 1]], out=new[:-1])
-        new[:-1] |= frontier[nbr[:, 2]]
-        new[:-1] |= frontier[nbr[:, 3]]
-        new[-1] = 0
-        new &= ~reached
-        if not new.any():
-            return level
-        reached |= new
-        frontier, new = new, frontier
-        level += 1

@@ -11,7 +11,8 @@ from hypothesis import strategies as st
 from scipy.sparse.csgraph import shortest_path
 
 from pursuit_sim import grid as grid_module
-from pursuit_sim.grid import UNREACHABLE, DistanceRows, Grid, _bitset_eccentricity, tree_length
+from pursuit_sim.eccentricity import bitset_eccentricity
+from pursuit_sim.grid import UNREACHABLE, DistanceRows, Grid, tree_length
 from pursuit_sim.obstacles import generate_obstacles
 
 pytestmark = pytest.mark.unit
@@ -50,7 +51,7 @@ def test_rows_table_and_diameter_match_the_undirected_reference(seed, width, hei
     moves = np.where(grid.blocked_flat[:, None], -1, grid._move_table[:, 1:])
     expected = _reference_diameter(grid, table)
     assert grid.diameter == expected
-    assert _bitset_eccentricity(moves, grid.free_cells, grid.n_cells) == expected
+    assert bitset_eccentricity(moves, grid.free_cells, grid.n_cells) == expected
 
 
 def test_a_large_map_uses_rows_on_demand_within_the_budget(monkeypatch):
