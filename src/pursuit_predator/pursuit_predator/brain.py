@@ -289,10 +289,13 @@ class PredatorBrain:
         if self._plan is None or self._plan.forecasts is not forecasts:
             ahead = [forecasts[s.evader_id] for s in known if s.tick == tick]
             return split_occupied(pid, self.predator_cells, ahead)
-        order, ahead = self._plan.once("pose_order", lambda: (
-            PoseOrder(self.predator_cells),
-            frozenset(forecasts[s.evader_id] for s in known if s.tick == tick)))
-        return order.held(pid, ahead)
+        ahead = self._plan.once("ahead", lambda: frozenset(
+            forecasts[s.evader_id] for s in known if s.tick == tick))
+        return self._pose_order().held(pid, ahead)
+
+    def _pose_order(self) -> PoseOrder:
+        """This tick's plan's poses in id order (one for every robot of the process)."""
+        return self._plan.once("pose_order", lambda: PoseOrder(self.predator_cells))
 
     def _capturing_step(self, tick: int, known: Sequence[Sighting],
                         forecasts: Mapping[int, int], avoid: frozenset[int],
@@ -352,10 +355,9 @@ class PredatorBrain:
         evader seen this tick (stricter than the hard/soft split: a stall costs little)."""
         occupied: Collection[int]
         if self._plan is not None:  # this tick's (shared) plan: the same poses and memory
-            order, seen = self._plan.once("search_cells", lambda: (
-                PoseOrder(self.predator_cells),
-                frozenset(s.cell for s in known if s.tick == tick)))
-            occupied = order.others_and(self.predator_id, seen)
+            seen = self._plan.once("seen", lambda: frozenset(
+                s.cell for s in known if s.tick == tick))
+            occupied = self._pose_order().others_and(self.predator_id, seen)
         else:
             occupied = {c for pid, c in self.predator_cells.items() if pid != self.predator_id}
             occupied.update(s.cell for s in known if s.tick == tick)
