@@ -157,7 +157,10 @@ def test_cutting_one_hosts_link_leaves_the_run_going_with_the_others(network, tm
     def cut_host_b(group):
         log = tmp_path / "logs" / "world.log"
         tick0 = wait_for_line(log, "tick 0")
-        time.sleep(0.5)
+        # Soon after tick 0: the whole run is 80 ticks, which took 0.44 s here at the
+        # fastest (the FIGURE line of the test above); a cut 0.5 s in once came after
+        # the end, and nobody went offline.
+        time.sleep(0.1)
         ip("-n", ns("b"), "link", "set", "eth0", "down")
         cut["at"] = time.monotonic() - tick0
 
