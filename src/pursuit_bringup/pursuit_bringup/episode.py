@@ -194,8 +194,8 @@ def frozen_after_set_up() -> Iterator[None]:
 
     A large map's tables (sight sets, neighbour tuples, cached rows) and the robots'
     state are tens of thousands of long-lived containers that every full collection
-    walks again: at 128 x 128 with 512 robots the collector took some 38 ms of a
-    290 ms tick, 14 ms with them frozen (``bench/bench_headless.py --gc``). Unfrozen
+    walks again: at 128 x 128 with 512 robots the collector took 35 ms a tick stepped
+    by hand, 14 to 16 ms through ``run()`` (``bench/bench_headless.py --gc``). Unfrozen
     at the end, so a process that runs many episodes still frees each one. Results do
     not depend on it: nothing in the cores runs on collection.
     """

@@ -43,7 +43,8 @@ class AttributeRequest:
 
 def columns_for_requests(requests: Sequence[AttributeRequest]) -> list[AttributeColumns]:
     """``model.columns_for_evaders`` of every request, in order, robots of one model
-    computed together."""
+    computed together: every value now, for a caller that reads them all (the
+    reference of ``lazy_columns_for_requests``, which the headless runner uses)."""
     groups: dict[int, list[int]] = {}
     for k, r in enumerate(requests):
         groups.setdefault(id(r.model), []).append(k)
@@ -99,7 +100,7 @@ def lazy_columns_for_requests(requests: Sequence[AttributeRequest]) -> list[Lazy
     values on first read, an evader's for every robot that remembers it at once.
 
     A coordinator in the same process reads only the waiting evaders' values (about
-    8 of 128 evaders a tick at 512 robots), so the other evaders' rows and arithmetic
+    6 of 128 evaders a tick at 512 robots), so the other evaders' rows and arithmetic
     are never done; the values read are the same numbers, by the same operations."""
     blocks: dict[int, EvaderBlocks] = {}
     out = []

@@ -197,8 +197,9 @@ class PredatorBrain:
                                                       self.busy, self.penalties)
 
     def attribute_request(self, tick: int) -> AttributeRequest:
-        """What ``attribute_columns`` reads, for ``columns_for_requests``: the robots
-        of one process computed together (``attribute_batch.py``), the same values."""
+        """What ``attribute_columns`` reads, for ``attribute_batch``: the robots of one
+        process computed together, all at once or per evader when read, the same
+        values."""
         del tick
         return AttributeRequest(self.context.model, self.predator_id, self.cell,
                                 self.memory.known(), self.busy, self.penalties)

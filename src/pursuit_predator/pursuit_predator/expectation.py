@@ -219,11 +219,6 @@ def _richest(grid: Grid, v: np.ndarray) -> Richest | None:
     return Richest(labels.tolist(), levels.tolist(), int(cands[0]))
 
 
-def nearest_labels(grid: Grid, sources: np.ndarray) -> np.ndarray:
-    """``nearest_sources``' labels alone."""
-    return nearest_sources(grid, sources)[0]
-
-
 def nearest_sources(grid: Grid, sources: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(labels, levels): per cell, the source nearest to it by path, ties to the lowest
     source index, and the path length to it; -1 and UNREACHABLE where no source is

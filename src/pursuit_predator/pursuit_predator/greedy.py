@@ -13,7 +13,6 @@ single move completes a capture of any evader at its forecast cell.
 
 from __future__ import annotations
 
-from bisect import bisect_left, bisect_right
 from collections.abc import Collection, Mapping, Sequence
 
 from pursuit_sim.grid import ACTIONS, STAY, Grid
@@ -57,50 +56,28 @@ def split_occupied(predator_id: int, predator_cells: Mapping[int, int],
 
 
 class PoseOrder:
-    """The tick's predator cells in id order, so ``split_occupied`` for each robot is
-    two slices instead of a Python loop over every robot (512 at scale, once per team
-    member a tick). Same sets as ``split_occupied`` (only membership is read)."""
+    """The tick's predator cells by id, for ``split_occupied`` and "every other robot's
+    cell" as membership tests: each robot of a process asks only ``in`` of them, for a
+    few cells, where building the two sets cost up to 511 cells a robot (512 at scale).
+    The lowest and highest robot id on a cell decide every answer."""
 
     def __init__(self, predator_cells: Mapping[int, int]):
-        items = sorted(predator_cells.items())
-        self._ids = [pid for pid, _ in items]
-        self._cells = [c for _, c in items]
         self._lowest: dict[int, int] = {}  # cell -> the lowest id on it
         self._highest: dict[int, int] = {}  # cell -> the highest id on it
-        for pid, c in items:
+        for pid, c in sorted(predator_cells.items()):
             self._lowest.setdefault(c, pid)
             self._highest[c] = pid
 
     def held(self, predator_id: int, evader_cells: frozenset[int]
              ) -> tuple[HardCells, SoftCells]:
-        """``split`` as membership tests: the same answers without building the two
-        sets of up to 511 cells for every robot (``in`` is all their readers ask)."""
+        """``split_occupied(predator_id, predator_cells, evader_cells)`` as membership
+        tests."""
         return (HardCells(self._highest, predator_id, evader_cells),
                 SoftCells(self._lowest, self._highest, predator_id, evader_cells))
 
     def others_and(self, predator_id: int, extra: frozenset[int]) -> OtherCells:
-        """``others(predator_id) | extra`` as a membership test."""
+        """Every other robot's cell and ``extra``, as a membership test."""
         return OtherCells(self._lowest, self._highest, predator_id, extra)
-
-    def _around(self, predator_id: int) -> tuple[list[int], list[int]]:
-        """(cells of lower ids, cells of higher ids)."""
-        lo = bisect_left(self._ids, predator_id)
-        hi = bisect_right(self._ids, predator_id, lo)
-        return self._cells[:lo], self._cells[hi:]
-
-    def split(self, predator_id: int, evader_cells: Collection[int]
-              ) -> tuple[frozenset, frozenset]:
-        """``split_occupied(predator_id, predator_cells, evader_cells)``."""
-        lower, higher = self._around(predator_id)
-        hard = frozenset(evader_cells).union(higher)
-        return hard, frozenset(lower).difference(hard)
-
-    def others(self, predator_id: int) -> set[int]:
-        """Every other robot's cell (``{c for p, c in cells.items() if p != id}``)."""
-        lower, higher = self._around(predator_id)
-        out = set(lower)
-        out.update(higher)
-        return out
 
 
 class HardCells:

@@ -311,7 +311,8 @@ class Grid:
     def pair_lengths(self, sources: np.ndarray, targets: np.ndarray) -> np.ndarray:
         """The path length of every pair ``(sources[k], targets[k])`` (int64), the
         numbers of ``distance_rows``: one numpy read per distinct source instead of one
-        Python look-up per pair (55,000 pairs, some 130 sources, a 512-robot tick)."""
+        Python look-up per pair (an evader's attributes: a few remembered cells, hundreds
+        of robots)."""
         sources = np.asarray(sources, dtype=np.int64)
         targets = np.asarray(targets, dtype=np.int64)
         if self.n_cells <= EAGER_CELLS:  # the table exists: its rows are the tuples

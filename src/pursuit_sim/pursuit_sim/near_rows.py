@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from .grid import UNREACHABLE, Grid, tree_length
 
-NEAR_LEVELS = 12  # past this many levels a whole row is cheaper than the search
+NEAR_LEVELS = 12  # past this many levels one BFS tree is cheaper than the search
 NEAR_BUDGET = 4096  # cached near rows kept at most (they are pure functions of the map)
 
 
@@ -86,13 +86,13 @@ class NearRow:
         return UNREACHABLE if d is None else d  # None: not in the source's component
 
     def _far(self, cell: int) -> int:
-        """A look-up past the level search: the whole row if one is cached now, else
+        """A look-up past the level search: the whole row if one is cached by now, else
         the steps back along the source's BFS tree (kept for the next far look-up)."""
-        whole = dict.get(self._grid.distance_rows, self._source)
-        if whole is not None:
-            self._full = whole
-            return whole[cell]
         if self._tree is None:
+            whole = dict.get(self._grid.distance_rows, self._source)
+            if whole is not None:
+                self._full = whole
+                return whole[cell]
             self._tree = self._grid.bfs_tree(self._source)
         d = self._dist[cell] = tree_length(self._tree, self._source, cell)
         return d

@@ -1,5 +1,5 @@
-"""PoseOrder (the tick's predator cells in id order) against the scalar references:
-``split_occupied`` and the set comprehension of every other robot's cell."""
+"""PoseOrder's membership tests against the scalar references: the sets of
+``split_occupied`` and of every other robot's cell."""
 
 from __future__ import annotations
 
@@ -9,20 +9,6 @@ import pytest
 from pursuit_predator.greedy import PoseOrder, split_occupied
 
 pytestmark = pytest.mark.unit
-
-
-@pytest.mark.parametrize("seed", range(20))
-def test_pose_order_gives_split_occupied_and_the_others(seed):
-    rng = np.random.default_rng(seed)
-    n = int(rng.integers(1, 60))
-    ids = rng.permutation(200)[:n].tolist()  # ids with gaps, in any order
-    cells = rng.integers(0, 40, size=n).tolist()  # shared cells too
-    poses = dict(zip(ids, cells, strict=True))
-    order = PoseOrder(poses)
-    for pid in [*ids, -1, 500, *rng.integers(0, 200, size=5).tolist()]:
-        evaders = rng.integers(0, 40, size=int(rng.integers(0, 6))).tolist()
-        assert order.split(pid, evaders) == split_occupied(pid, poses, evaders)
-        assert order.others(pid) == {c for p, c in poses.items() if p != pid}
 
 
 @pytest.mark.parametrize("seed", range(20))

@@ -172,7 +172,7 @@ def test_expectation_matches_private_copies_bit_for_bit(seed):
 @pytest.mark.parametrize("seed", range(4))
 @pytest.mark.parametrize("topology", ["torus", "bounded"])
 def test_nearest_labels_match_the_distance_rows(seed, topology):
-    from pursuit_predator.expectation import nearest_labels
+    from pursuit_predator.expectation import nearest_sources
     from pursuit_sim.grid import UNREACHABLE
 
     world = World(WorldConfig(seed=seed, width=20, height=15, topology=topology,
@@ -181,7 +181,7 @@ def test_nearest_labels_match_the_distance_rows(seed, topology):
     free = grid.free_cells
     for size in (1, 3, 40):
         sources = np.sort(rng.choice(free, size=size, replace=False))
-        labels = nearest_labels(grid, sources)
+        labels, _ = nearest_sources(grid, sources)
         for cell in free.tolist():
             row = grid.distance_rows[cell]
             best = min(sources.tolist(), key=row.__getitem__)  # the old richest_cell rule
