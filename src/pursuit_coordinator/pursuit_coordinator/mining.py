@@ -12,6 +12,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
+import numpy as np
 import pandas as pd
 from mlxtend.frequent_patterns import apriori, association_rules, fpgrowth
 
@@ -66,11 +67,16 @@ def one_hot(transactions: Sequence[frozenset[str]],
             columns: Sequence[str] = ITEMS) -> pd.DataFrame:
     """Boolean DataFrame, one row per transaction, one column per item (a1..f2, or the
     given subset: an itemset's support does not depend on the columns left out)."""
-    unknown = set().union(*transactions) - set(ITEMS) if transactions else set()
+    distinct: dict[frozenset[str], int] = {}
+    rows = [distinct.setdefault(t, len(distinct)) for t in transactions]
+    unknown = set().union(*distinct) - set(ITEMS)
     if unknown:
         raise ValueError(f"unknown item(s) {sorted(unknown)}; items are {', '.join(ITEMS)}")
-    data = [[item in t for item in columns] for t in transactions]
-    return pd.DataFrame(data, columns=list(columns), dtype=bool)
+    # Hundreds of transactions but a handful of distinct ones (at most 8 at 512 robots):
+    # each distinct row is built once and repeated by numpy.
+    table = np.array([[item in t for item in columns] for t in distinct], dtype=bool)
+    data = table[rows] if rows else np.zeros((0, len(columns)), dtype=bool)
+    return pd.DataFrame(data, columns=list(columns))
 
 
 def mine_rules(

@@ -134,3 +134,17 @@ def test_apriori_and_fpgrowth_agree_and_are_deterministic(transactions, r):
         assert rule.support == pytest.approx(held / len(transactions))
         assert held >= r
         assert rule.confidence >= 0.5 - 1e-9
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.lists(transaction, max_size=30))
+def test_one_hot_is_the_row_by_row_frame(transactions):
+    import pandas as pd
+    from pandas.testing import assert_frame_equal
+
+    from pursuit_coordinator.discretise import ITEMS
+
+    for columns in (ITEMS, ("a1", "c2", "f2")):
+        expected = pd.DataFrame([[i in t for i in columns] for t in transactions],
+                                columns=list(columns), dtype=bool)
+        assert_frame_equal(one_hot(transactions, columns), expected)
