@@ -27,6 +27,10 @@ class Columns(Protocol):
         """(force, cab, eli, path length, cost) for ``evader_ids[k]``."""
         ...
 
+    def value_of(self, evader_id: int) -> tuple[float, float, float, int, float] | None:
+        """``values`` of ``evader_id``, None when the robot does not remember it."""
+        ...
+
 
 class AttributeTable(Mapping[tuple[int, int], PredatorAttributes]):
     """``(predator id, evader id) -> PredatorAttributes``, the same records (and, when
@@ -53,13 +57,16 @@ class AttributeTable(Mapping[tuple[int, int], PredatorAttributes]):
         return None if k is None else (robot, k)
 
     def get(self, key, default=None):
-        found = self._position(key)
+        # By evader id, not position: the coordinator asks about every available robot
+        # for each waiting evader, and a position index per robot (built on first read,
+        # about 230 robots a tick at 512) cost more than the look-ups it served.
+        pid, eid = key
+        c = self._robots.get(pid)
+        found = None if c is None else c.value_of(eid)
         if found is None:
             return default
-        c, k = found
-        force, cab, eli, path_length, cost = c.values(k)
-        return PredatorAttributes(c.predator_id, c.evader_ids[k], force, cab, eli, path_length,
-                                  cost, c.busy)
+        force, cab, eli, path_length, cost = found
+        return PredatorAttributes(pid, eid, force, cab, eli, path_length, cost, c.busy)
 
     def __getitem__(self, key: tuple[int, int]) -> PredatorAttributes:
         record = self.get(key)

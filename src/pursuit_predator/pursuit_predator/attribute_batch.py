@@ -127,6 +127,10 @@ class LazyColumns:
         """(force, cab, eli, path length, cost) for ``evader_ids[k]``."""
         return self.batch.values(self.index, self.evader_ids[k])
 
+    def value_of(self, evader_id: int) -> tuple[float, float, float, int, float] | None:
+        """``values`` of ``evader_id``, None when this robot does not remember it."""
+        return self.batch.value_of(self.index, evader_id)
+
 
 class EvaderBlocks:
     """The requests of one model; per evader, on first read, every remembering
@@ -152,6 +156,14 @@ class EvaderBlocks:
         if block is None:
             block = self._blocks[evader_id] = self._block(evader_id)
         return block[robot]
+
+    def value_of(self, robot: int, evader_id: int) -> tuple[float, float, float, int, float] | None:
+        """``values``, or None when robot ``robot`` does not remember ``evader_id`` (its
+        block holds exactly the robots that do)."""
+        block = self._blocks.get(evader_id)
+        if block is None:
+            block = self._blocks[evader_id] = self._block(evader_id)
+        return block.get(robot)
 
     def _block(self, evader_id: int) -> dict[int, tuple]:
         if self._cells is None:

@@ -198,6 +198,14 @@ class AttributeColumns:
         """(force, cab, eli, path length, cost) for ``evader_ids[k]``."""
         return self.force[k], self.cab[k], self.eli[k], self.path_length[k], self.cost[k]
 
+    def value_of(self, evader_id: int) -> tuple[float, float, float, int, float] | None:
+        """``values`` of ``evader_id`` (None if not remembered): a scan of about 100 ids
+        in C, for the tests and eager callers (the headless runner's columns are lazy)."""
+        try:
+            return self.values(self.evader_ids.index(evader_id))
+        except ValueError:
+            return None
+
     def records(self) -> list[RobotAttributes]:
         pid, busy = self.predator_id, self.busy
         return [RobotAttributes(pid, e, f, c, el, n, co, busy)

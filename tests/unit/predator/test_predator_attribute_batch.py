@@ -75,6 +75,13 @@ def test_lazy_columns_give_the_columns_in_any_read_order(seed, topology, size):
     for j in np.random.default_rng(seed).permutation(len(pairs)):
         i, k = pairs[j]
         assert _exact_values(lazy[i].values(k)) == _exact_values(eager[i].values(k))
+        evader = eager[i].evader_ids[k]
+        assert _exact_values(lazy[i].value_of(evader)) == _exact_values(eager[i].values(k))
+        assert _exact_values(eager[i].value_of(evader)) == _exact_values(eager[i].values(k))
+    # An evader a robot does not remember: None from both (ids run 0 .. n_evaders - 1).
+    for lazy_columns, eager_columns in zip(lazy, eager, strict=True):
+        for evader in set(range(-1, 40)) - set(eager_columns.evader_ids):
+            assert lazy_columns.value_of(evader) is None is eager_columns.value_of(evader)
 
 
 def _exact_values(values: tuple) -> tuple:
