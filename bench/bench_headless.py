@@ -7,7 +7,8 @@ Two scenarios, through the headless runner (``pursuit_bringup.episode``) exactly
   rules), seeds 0..S-1, each episode to its end; ticks over wall time.
 * ``scale``: 128 x 128, 512 robots, 128 evaders (goal: >= 20 ticks/s), the first T
   ticks of seed 0; map and brain set-up timed apart; with ``--parts`` the share of
-  each protocol step (sense, team formation, decide, world) is timed too; with
+  each protocol step (sense, team formation, decide, world) is timed too, and within
+  team formation mlxtend's own calls (apriori and the rules: "mlxtend"); with
   ``--profile`` the ticks after the first ``--warm`` run under cProfile and the top
   functions by own time are printed (no JSON then); ``--rows`` times one distance
   row and one BFS tree at 128 x 128 against scipy's ``shortest_path``; ``--gc``
@@ -30,6 +31,7 @@ from dataclasses import replace
 
 from pursuit_bringup.episode import HeadlessEpisode, frozen_after_set_up
 from pursuit_bringup.run_config import RunConfig
+from pursuit_coordinator import mining
 
 SCALE = {"width": 128, "height": 128, "n_predators": 512, "n_evaders": 128}
 SCALE_GOAL = 20.0
@@ -53,8 +55,15 @@ class TimedEpisode(HeadlessEpisode):
 
     def __init__(self, config: RunConfig):
         super().__init__(config)
-        self.parts = {"sense": 0.0, "teams": 0.0, "decide": 0.0, "world": 0.0}
+        self.parts = {"sense": 0.0, "teams": 0.0, "mlxtend": 0.0, "decide": 0.0, "world": 0.0}
         self._wrap(self.coordinator, "step", "teams")
+        # mlxtend's own calls, a part of "teams": the frequent itemsets and the rules
+        # (module-level: put back by ``unwrap_mining``, so a second episode is not timed
+        # into this one's parts).
+        self._mining = (mining.association_rules, dict(mining._MINERS))
+        self._wrap(mining, "association_rules", "mlxtend")
+        for name in list(mining._MINERS):
+            self._wrap(mining._MINERS, name, "mlxtend")
         self._wrap(self.world, "step", "world")
         self._wrap(self, "sense_attributes", "sense")
         for brain in self.brains:
@@ -62,8 +71,14 @@ class TimedEpisode(HeadlessEpisode):
                                ("merge_sightings", "decide"), ("decide", "decide")):
                 self._wrap(brain, name, part)
 
+    def unwrap_mining(self) -> None:
+        mining.association_rules, miners = self._mining
+        mining._MINERS.update(miners)
+
     def _wrap(self, obj, name: str, part: str) -> None:
-        inner = getattr(obj, name)
+        """``obj.name`` (or ``obj[name]`` for a dict) timed into ``parts[part]``."""
+        keyed = isinstance(obj, dict)
+        inner = obj[name] if keyed else getattr(obj, name)
         clock, parts = time.perf_counter, self.parts
 
         def timed(*args, **kwargs):
@@ -73,7 +88,10 @@ class TimedEpisode(HeadlessEpisode):
             finally:
                 parts[part] += clock() - start
 
-        setattr(obj, name, timed)
+        if keyed:
+            obj[name] = timed
+        else:
+            setattr(obj, name, timed)
 
 
 def scale(ticks: int, seed: int, parts: bool, by_hand: bool = False) -> dict:
@@ -91,7 +109,11 @@ def scale(ticks: int, seed: int, parts: bool, by_hand: bool = False) -> dict:
             episode.step()
         seconds = time.perf_counter() - start
     else:
-        episode.run()
+        try:
+            episode.run()
+        finally:
+            if parts:
+                episode.unwrap_mining()
         seconds = episode.wall_seconds
     played = episode.world.tick
     out = {"scenario": "scale", "grid": "128x128", "predators": SCALE["n_predators"],
