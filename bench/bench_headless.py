@@ -8,7 +8,9 @@ Two scenarios, through the headless runner (``pursuit_bringup.episode``) exactly
 * ``scale``: 128 x 128, 512 robots, 128 evaders (goal: >= 20 ticks/s), the first T
   ticks of seed 0; map and brain set-up timed apart; with ``--parts`` the share of
   each protocol step (sense, team formation, decide, world) is timed too, and within
-  team formation mlxtend's own calls (apriori and the rules: "mlxtend"); with
+  team formation mlxtend's own calls (apriori and the rules: "mlxtend"), within
+  decide the tick's shared plan (every team's forecasts, interceptions and targets,
+  computed once for all robots: "plan"); with
   ``--profile`` the ticks after the first ``--warm`` run under cProfile and the top
   functions by own time are printed (no JSON then); ``--rows`` times one distance
   row and one BFS tree at 128 x 128 against scipy's ``shortest_path``; ``--gc``
@@ -32,6 +34,8 @@ from dataclasses import replace
 from pursuit_bringup.episode import HeadlessEpisode, frozen_after_set_up
 from pursuit_bringup.run_config import RunConfig
 from pursuit_coordinator import mining
+from pursuit_predator import brain as brain_module
+from pursuit_predator import forecast, targets
 
 SCALE = {"width": 128, "height": 128, "n_predators": 512, "n_evaders": 128}
 SCALE_GOAL = 20.0
@@ -55,25 +59,34 @@ class TimedEpisode(HeadlessEpisode):
 
     def __init__(self, config: RunConfig):
         super().__init__(config)
-        self.parts = {"sense": 0.0, "teams": 0.0, "mlxtend": 0.0, "decide": 0.0, "world": 0.0}
+        self.parts = {"sense": 0.0, "teams": 0.0, "mlxtend": 0.0, "decide": 0.0,
+                      "plan": 0.0, "world": 0.0}
         self._wrap(self.coordinator, "step", "teams")
-        # mlxtend's own calls, a part of "teams": the frequent itemsets and the rules
-        # (module-level: put back by ``unwrap_mining``, so a second episode is not timed
-        # into this one's parts).
-        self._mining = (mining.association_rules, dict(mining._MINERS))
-        self._wrap(mining, "association_rules", "mlxtend")
-        for name in list(mining._MINERS):
-            self._wrap(mining._MINERS, name, "mlxtend")
         self._wrap(self.world, "step", "world")
         self._wrap(self, "sense_attributes", "sense")
         for brain in self.brains:
             for name, part in (("observe", "sense"),
                                ("merge_sightings", "decide"), ("decide", "decide")):
                 self._wrap(brain, name, part)
+        # Parts of parts, functions of modules: within "teams" mlxtend's own calls (the
+        # frequent itemsets and the rules); within "decide" the tick's shared plan, every
+        # team's forecasts, interceptions and targets, computed once for all robots. Put
+        # back by ``unwrap``, so that a second episode is not timed into this one's parts.
+        self._shared = [(mining._MINERS, name) for name in mining._MINERS] + [
+            (mining, "association_rules"), (forecast, "_forecast_all"),
+            (brain_module, "plan_intercepts"), (targets, "_assign_all")]
+        self._originals = [(obj, name, obj[name] if isinstance(obj, dict) else getattr(obj, name))
+                           for obj, name in self._shared]
+        for obj, name in self._shared:
+            self._wrap(obj, name, "mlxtend" if obj in (mining, mining._MINERS) else "plan")
 
-    def unwrap_mining(self) -> None:
-        mining.association_rules, miners = self._mining
-        mining._MINERS.update(miners)
+    def unwrap(self) -> None:
+        """The module functions as they were before this episode."""
+        for obj, name, inner in self._originals:
+            if isinstance(obj, dict):
+                obj[name] = inner
+            else:
+                setattr(obj, name, inner)
 
     def _wrap(self, obj, name: str, part: str) -> None:
         """``obj.name`` (or ``obj[name]`` for a dict) timed into ``parts[part]``."""
@@ -113,7 +126,7 @@ def scale(ticks: int, seed: int, parts: bool, by_hand: bool = False) -> dict:
             episode.run()
         finally:
             if parts:
-                episode.unwrap_mining()
+                episode.unwrap()
         seconds = episode.wall_seconds
     played = episode.world.tick
     out = {"scenario": "scale", "grid": "128x128", "predators": SCALE["n_predators"],

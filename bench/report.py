@@ -94,7 +94,7 @@ def render(r: dict[str, dict], folder: Path) -> str:
     out += ["**(5) Headless at scale** (128 x 128 torus, 512 robots, 128 evaders, seed 0; "
             "goal 20 ticks/s):", ""]
     parts = scale.get("ms_per_tick", {})
-    label = {"mlxtend": "of teams: mlxtend ms/tick"}
+    label = {"mlxtend": "of teams: mlxtend ms/tick", "plan": "of decide: plan ms/tick"}
     out += table(["set-up s", "ticks", "ticks/s",
                   *[label.get(k, f"{k} ms/tick") for k in parts]],
                  [[scale["build_s"], scale["ticks"], scale["ticks_per_s"], *parts.values()]])
