@@ -77,7 +77,7 @@ class HeadlessEpisode:
         self.config = config.validate()
         self.world = World(config.world)
         self.metrics = EpisodeMetrics.for_config(config.world)
-        grid = self.world.grid
+        grid = self.world.grid.build_tables()  # set-up, as the nodes do at start-up
         # The robots' sight table is the world's (same radius and rule): a 128 x 128 map
         # has 16,384 frozensets in one, which every full garbage collection walks.
         context = MapContext.build(grid, config.predator, self.world.sight)

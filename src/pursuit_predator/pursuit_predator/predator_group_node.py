@@ -68,7 +68,7 @@ class SharedMaps:
 
         key = (blocked.shape, blocked.tobytes(), topology, params)
         if key not in self._built:
-            grid = Grid(blocked, topology)
+            grid = Grid(blocked, topology).build_tables()  # not in the first ticks
             self._built[key] = (grid, MapContext.build(grid, params))
         return self._built[key]
 

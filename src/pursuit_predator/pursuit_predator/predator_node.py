@@ -164,7 +164,7 @@ class PredatorNode(PredatorFaults, Node):
     def _build_brain(self, blocked) -> PredatorBrain:
         """This robot's brain for the map (``predator_group_node`` shares the map's
         tables among the robots of one process)."""
-        grid = Grid(blocked, self.topology)
+        grid = Grid(blocked, self.topology).build_tables()  # not in the first ticks
         motion = build_motion(grid, self.policy, learning=self.learn_online)
         return PredatorBrain(self.predator_id, grid, self.params, self.weights,
                              motion=motion)

@@ -80,6 +80,7 @@ class WorldNode(WorldFaults, Node):
             raise ParameterError(f"parameter robots_per_process must be >= 1, got "
                                  f"{self.robots_per_process}")
         self.world = World(self.config)
+        self.world.grid.build_tables()  # at start-up, not in the first ticks
         self.metrics = EpisodeMetrics.for_config(self.config)
         self.grid = self.world.grid
         self.marker_board = MarkerBoard(self.grid, self.frame_id)

@@ -101,3 +101,17 @@ def test_steps_back_along_the_bfs_tree_give_the_row(topology):
         tree = grid.bfs_tree(source)
         row = grid.distance_row(source).tolist()
         assert [tree_length(tree, source, cell) for cell in range(grid.n_cells)] == row
+
+
+@pytest.mark.parametrize(("width", "height"), [(36, 25), (80, 70)])
+def test_build_tables_builds_the_small_maps_rows_and_never_a_large_maps_table(width, height):
+    grid = _grid(0, width, height, 0.1, "torus")
+    assert grid.build_tables() is grid
+    built = vars(grid)  # cached_property keeps its value in the instance dict
+    assert {"_move_table", "moves", "_neighbours", "_graph", "distance_rows",
+            "near_rows"} <= set(built)
+    if grid.n_cells <= grid_module.EAGER_CELLS:  # every row up front, as the table's
+        assert len(built["distance_rows"]) == grid.n_cells
+        assert list(built["distance_rows"][7]) == grid.distance_table[7].tolist()
+    else:  # 268 million numbers at 128 x 128: rows stay on demand
+        assert "distance_table" not in built and len(built["distance_rows"]) == 0
