@@ -76,6 +76,12 @@ def render(r: dict[str, dict], folder: Path) -> str:
             + ", ".join(f"{k} {v}" for k, v in rt["ticks_per_second"].items())
             + f" ticks/s; every ROS run gave the headless trajectory: "
             f"{rt['same_trajectories']}.", ""]
+    if "first_ticks" in r:
+        ft = r["first_ticks"]
+        out += [f"The first ticks of a recorded run (`bench_first_ticks.py`, seed {ft['seed']}, "
+                f"{ft['ticks']} ticks): {', '.join(map(str, ft['first_ms']))} ms, then a "
+                f"median of {ft['median_rest_ms']} ms (start-up work done in them would "
+                "show here).", ""]
     if "protocol_floor" in r:
         fl = r["protocol_floor"]
         out += [f"The protocol alone (`bench_protocol_floor.py`: {fl['robots']} robot "

@@ -41,6 +41,7 @@ run world bench/bench_world.py --steps "$steps"
 run predator bench/bench_predator.py --seeds "$seeds"
 run team_formation bench/bench_team_formation.py --repeats "$repeats"
 run ros_ticks bench/bench_ros_ticks.py --seeds 3
+run first_ticks bench/bench_first_ticks.py
 run ros_sweep bench/bench_ros_ticks.py --sweep --counts "$counts" --groups "$groups"
 run protocol_floor bench/bench_protocol_floor.py --ticks "$floor_ticks"
 python bench/report.py "$out" --doc docs/performance.md
