@@ -19,7 +19,7 @@ from pathlib import Path
 BEGIN, END = "<!-- bench:begin -->", "<!-- bench:end -->"
 BENCHES = ("headless", "pettingzoo", "world", "predator", "team_formation", "ros_ticks",
            "ros_sweep")
-OPTIONAL = ("protocol_floor", "headless_gc")  # newer: an older run folder may lack them
+OPTIONAL = ("protocol_floor", "headless_gc", "first_ticks")  # newer: older folders lack them
 
 
 def load(folder: Path) -> dict[str, dict]:

@@ -72,6 +72,8 @@ def test_robot_senses_acts_and_drops_bad_messages(ros_context, executor):
         feeder.map.publish(occupancy_grid(Grid(np.zeros((H, W), bool), "bounded"),
                                           robot.get_clock().now().to_msg()))
         assert spin_until(executor, lambda: robot.brain is not None, 5.0)
+        # Built with the brain, before any tick: not in the first ticks (bench_first_ticks).
+        assert {"distance_rows", "_neighbours"} <= set(vars(robot.brain.grid))
         here, other, evader = Cell(x=2, y=2), Cell(x=8, y=6), Cell(x=4, y=2)
         feeder.tick(0, here, other, evader)
         assert spin_until(executor, lambda: feeder.attributes and len(feeder.broadcasts) >= 1)

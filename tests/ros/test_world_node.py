@@ -68,6 +68,8 @@ def world(context, **params) -> WorldNode:
 
 def test_world_steps_with_stand_ins_and_a_late_subscriber_gets_the_map(ros_context, executor):
     node, robots = world(ros_context), StandIns(ros_context)
+    # Built when the node starts, not in the first ticks (bench/bench_first_ticks.py).
+    assert {"distance_rows", "_neighbours"} <= set(vars(node.world.grid))
     executor.add_node(node)
     executor.add_node(robots)
     late = None

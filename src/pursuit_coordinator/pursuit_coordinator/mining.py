@@ -72,7 +72,7 @@ def one_hot(transactions: Sequence[frozenset[str]],
     unknown = set().union(*distinct) - set(ITEMS)
     if unknown:
         raise ValueError(f"unknown item(s) {sorted(unknown)}; items are {', '.join(ITEMS)}")
-    # Hundreds of transactions but a handful of distinct ones (at most 8 at 512 robots):
+    # Hundreds of transactions (at 512 robots) but few distinct ones, one item per attribute:
     # each distinct row is built once and repeated by numpy.
     table = np.array([[item in t for item in columns] for t in distinct], dtype=bool)
     data = table[rows] if rows else np.zeros((0, len(columns)), dtype=bool)

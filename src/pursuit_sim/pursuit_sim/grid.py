@@ -54,8 +54,9 @@ class Grid:
         """Build now the per-map tables that every tick reads (moves, neighbours, the
         graph, and on maps up to ``EAGER_CELLS`` every distance row), so that start-up
         pays for them, not the first ticks: over ROS each robot built its rows in ticks
-        0 and 1, and those two ticks took 110 and 260 ms of a 47-tick run whose median
-        tick was 12 ms. Larger maps compute their rows on use, as before."""
+        0 and 1, which took 132 and 186 ms of a recorded 10-robot run whose median tick
+        was 25 ms (``bench/bench_first_ticks.py``). Larger maps compute their rows on
+        use, as before."""
         for table in ("free_cells", "_move_table", "moves", "_neighbours", "xy", "_graph",
                       "distance_rows", "near_rows"):
             getattr(self, table)
