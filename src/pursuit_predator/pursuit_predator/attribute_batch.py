@@ -152,18 +152,18 @@ class EvaderBlocks:
                            len(self._requests) - 1)
 
     def values(self, robot: int, evader_id: int) -> tuple[float, float, float, int, float]:
-        block = self._blocks.get(evader_id)
-        if block is None:
-            block = self._blocks[evader_id] = self._block(evader_id)
-        return block[robot]
+        return self._block_of(evader_id)[robot]
 
     def value_of(self, robot: int, evader_id: int) -> tuple[float, float, float, int, float] | None:
         """``values``, or None when robot ``robot`` does not remember ``evader_id`` (its
         block holds exactly the robots that do)."""
+        return self._block_of(evader_id).get(robot)
+
+    def _block_of(self, evader_id: int) -> dict[int, tuple]:
         block = self._blocks.get(evader_id)
         if block is None:
             block = self._blocks[evader_id] = self._block(evader_id)
-        return block.get(robot)
+        return block
 
     def _block(self, evader_id: int) -> dict[int, tuple]:
         if self._cells is None:
