@@ -14,9 +14,12 @@ import json
 import os
 import signal
 import sys
+import threading
 import time
 from datetime import datetime
 from pathlib import Path
+
+from pursuit_sim.ros_interface import TEARDOWN_SECONDS
 
 from .cli_types import int_at_least, positive_number
 from .launch_processes import ProcessGroup
@@ -183,14 +186,39 @@ def run(argv: list[str] | None = None) -> int:
     finally:
         for sig in previous:  # a second Ctrl-C must not cut the shutdown short
             signal.signal(sig, signal.SIG_IGN)
-        progress.close()
-        group.stop_all()
+        group.stop_all()  # first: our own node's teardown below can hang
+        closed = _close_within(progress.close, TEARDOWN_SECONDS)
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     status = _finish(folder, status, summary_path, group, record=record)
     if args.out is None:  # runs/latest follows the default run folders only
         _link_latest(folder)
+    if not closed:  # leaving now: a deadlocked DDS participant could also hang the exit
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)
     return status
+
+
+def _close_within(close, seconds: float) -> bool:
+    """``close()`` (the progress line's rclpy teardown) in a thread of its own, waited for
+    ``seconds`` at most: Fast DDS can deadlock in it (``ros_interface.teardown``). False
+    when it did not finish; the run's every process is stopped by then."""
+    done = threading.Event()
+
+    def run() -> None:
+        try:
+            close()
+        finally:
+            done.set()
+
+    threading.Thread(target=run, name="progress-close", daemon=True).start()
+    if done.wait(seconds):
+        return True
+    print(f"run_pursuit: the progress line's DDS teardown not done after {seconds:g} s "
+          f"(a Fast DDS deadlock, eProsima/Fast-DDS#6502); going on without it",
+          file=sys.stderr, flush=True)
+    return False
 
 
 def _watch(group: ProcessGroup, world, progress, timeout: float) -> int:

@@ -32,6 +32,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 
+from pursuit_sim.ros_interface import teardown
+
 from .bag_io import (
     BagError,
     BagWriter,
@@ -274,13 +276,17 @@ def main(args: Sequence[str] | None = None) -> int:
     stop: list[str] = []
     previous = _install_signal_handlers(stop)
     context = Context()
+    node, status = None, 1  # an unexpected error: its traceback follows the teardown
     try:
         node = _start(context, args)
-        return 2 if node is None else _run(node, stop)
+        status = 2 if node is None else _run(node, stop)
     finally:
-        context.try_shutdown()
+        # The bag is closed by now (``_run``); only DDS is left to stop.
+        teardown("recorder_node", status, *([node.destroy_node] if node is not None else []),
+                 context.try_shutdown)
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+    return status
 
 
 def _start(context: Context, args: Sequence[str] | None) -> Recorder | None:
@@ -319,7 +325,6 @@ def _shut(node: Recorder) -> int:
     except BagError as exc:
         print(f"recorder_node: {exc}", file=sys.stderr)
         status = 1
-    node.destroy_node()
     return status
 
 

@@ -180,29 +180,30 @@ def main(argv: list[str] | None = None) -> int:
     from rclpy.executors import ExternalShutdownException
     from rclpy.utilities import remove_ros_args
 
-    from pursuit_sim.ros_interface import ParameterError
+    from pursuit_sim.ros_interface import ParameterError, teardown
 
     argv = sys.argv if argv is None else argv
     args = parse_args(remove_ros_args(argv)[1:])
     rclpy.init(args=argv)
     nodes: list = []
+    status = 1  # an unexpected error: its traceback follows the teardown
     try:
         robots, hub = make_nodes(args.ids, args.prefix)
         nodes = [*robots, hub]
         spin_group(robots, hub)
-        return 0
+        status = 0
     except ParameterError as error:
         print(f"predator_group_node: {error}", file=sys.stderr)
-        return 2
+        status = 2
     except ValueError as error:
         print(f"predator_group_node: invalid parameter: {error}", file=sys.stderr)
-        return 2
+        status = 2
     except (KeyboardInterrupt, ExternalShutdownException):
-        return 0
+        status = 0
     finally:
-        for node in nodes:
-            node.destroy_node()
-        rclpy.try_shutdown()
+        teardown("predator_group_node", status, *(node.destroy_node for node in nodes),
+                 rclpy.try_shutdown)
+    return status
 
 
 if __name__ == "__main__":

@@ -8,6 +8,11 @@ state: these are the conversions between messages and the cores' plain values.
 from __future__ import annotations
 
 import math
+import os
+import sys
+import threading
+import time
+from collections.abc import Callable
 from dataclasses import MISSING, fields
 from typing import Any
 
@@ -266,34 +271,63 @@ def finished_and_exiting(node) -> bool:
     return node.finished and node.exit_on_finish
 
 
+TEARDOWN_SECONDS = 10.0  # a finished process waits this long for DDS teardown at most
+
+
+def teardown(prog: str, status: int, *steps: Callable[[], object],
+             seconds: float = TEARDOWN_SECONDS, exit_now: Callable[[int], object] = os._exit
+             ) -> None:
+    """A process's last steps (destroying its nodes, shutting rclpy down) under a watchdog.
+
+    Fast DDS 2.14 can deadlock there when many participants leave at once: its event
+    thread waits for the discovery lock that a receive thread holds while it waits for
+    the event thread (eProsima/Fast-DDS#6502; here 9 of 60 robot processes and the
+    launcher hung in ``destroy_node`` after a finished episode). The work is done by
+    then, so past ``seconds`` the process says so in one line and exits with ``status``
+    instead of hanging."""
+    timer = threading.Timer(seconds, _give_up, (prog, status, seconds, exit_now))
+    timer.daemon = True
+    timer.start()
+    try:
+        for step in steps:
+            step()
+    finally:
+        timer.cancel()
+
+
+def _give_up(prog: str, status: int, seconds: float, exit_now: Callable[[int], object]) -> None:
+    print(f"{prog}: DDS teardown not done after {seconds:g} s (a Fast DDS deadlock, "
+          f"eProsima/Fast-DDS#6502); exiting with status {status}", file=sys.stderr, flush=True)
+    exit_now(status)
+
+
 def run_node(prog: str, make_node, done, linger: float = 0.0, argv=None) -> int:
     """``main()`` of every node (after ros2/demos): init, spin until ``done(node)``, then
     optionally keep spinning ``linger`` s (so late readers get the last messages), and
-    always clean up. A bad parameter is one line on stderr and exit status 2."""
-    import sys
-    import time
-
+    always clean up (``teardown``). A bad parameter is one line on stderr and exit
+    status 2."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
 
     rclpy.init(args=argv)
     node = None
+    status = 1  # an unexpected error: its traceback follows the teardown
     try:
         node = make_node()
         spin_until(node, lambda: done(node), node.executor_kind)
         if linger > 0:
             until = time.monotonic() + linger
             spin_until(node, lambda: time.monotonic() >= until, node.executor_kind, 0.05)
-        return 0
+        status = 0
     except ParameterError as error:
         print(f"{prog}: {error}", file=sys.stderr)
-        return 2
+        status = 2
     except ValueError as error:  # a core's validation: one line naming the parameter
         print(f"{prog}: invalid parameter: {error}", file=sys.stderr)
-        return 2
+        status = 2
     except (KeyboardInterrupt, ExternalShutdownException):
-        return 0
+        status = 0
     finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+        teardown(prog, status, *([node.destroy_node] if node is not None else []),
+                 rclpy.try_shutdown)
+    return status
