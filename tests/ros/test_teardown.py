@@ -56,3 +56,22 @@ def test_the_launchers_close_is_waited_for_a_bounded_time(capsys):
     assert time.monotonic() - start < 1.0
     release.set()
     assert "progress line's DDS teardown not done after 0.2 s" in capsys.readouterr().err
+
+
+def test_the_launcher_stops_every_process_before_its_own_node_closes():
+    from pursuit_bringup.launch_pursuit import _stop_everything
+
+    calls, release = [], threading.Event()
+
+    class Group:
+        def stop_all(self) -> None:
+            calls.append("stop_all")
+
+    class StuckProgress:
+        def close(self) -> None:  # the progress node's teardown, deadlocked
+            calls.append("close")
+            release.wait(5.0)
+
+    assert _stop_everything(Group(), StuckProgress(), seconds=0.2) is False
+    assert calls == ["stop_all", "close"]
+    release.set()

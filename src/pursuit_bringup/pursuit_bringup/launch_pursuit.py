@@ -186,8 +186,7 @@ def run(argv: list[str] | None = None) -> int:
     finally:
         for sig in previous:  # a second Ctrl-C must not cut the shutdown short
             signal.signal(sig, signal.SIG_IGN)
-        group.stop_all()  # first: our own node's teardown below can hang
-        closed = _close_within(progress.close, TEARDOWN_SECONDS)
+        closed = _stop_everything(group, progress)
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     status = _finish(folder, status, summary_path, group, record=record)
@@ -198,6 +197,14 @@ def run(argv: list[str] | None = None) -> int:
         sys.stderr.flush()
         os._exit(status)
     return status
+
+
+def _stop_everything(group: ProcessGroup, progress, seconds: float = TEARDOWN_SECONDS) -> bool:
+    """Every process first (SIGINT, SIGTERM, SIGKILL), then our own progress node: its
+    DDS teardown can hang (``_close_within``), and while it did, nothing was stopped.
+    False when the progress node's close did not finish."""
+    group.stop_all()
+    return _close_within(progress.close, seconds)
 
 
 def _close_within(close, seconds: float) -> bool:
