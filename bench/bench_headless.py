@@ -72,13 +72,13 @@ class TimedEpisode(HeadlessEpisode):
         # frequent itemsets and the rules); within "decide" the tick's shared plan, every
         # team's forecasts, interceptions and targets, computed once for all robots. Put
         # back by ``unwrap``, so that a second episode is not timed into this one's parts.
-        self._shared = [(mining._MINERS, name) for name in mining._MINERS] + [
-            (mining, "association_rules"), (forecast, "_forecast_all"),
-            (brain_module, "plan_intercepts"), (targets, "_assign_all")]
+        shared = [(mining._MINERS, name, "mlxtend") for name in mining._MINERS] + [
+            (mining, "association_rules", "mlxtend"), (forecast, "_forecast_all", "plan"),
+            (brain_module, "plan_intercepts", "plan"), (targets, "_assign_all", "plan")]
         self._originals = [(obj, name, obj[name] if isinstance(obj, dict) else getattr(obj, name))
-                           for obj, name in self._shared]
-        for obj, name in self._shared:
-            self._wrap(obj, name, "mlxtend" if obj in (mining, mining._MINERS) else "plan")
+                           for obj, name, _ in shared]
+        for obj, name, part in shared:
+            self._wrap(obj, name, part)
 
     def unwrap(self) -> None:
         """The module functions as they were before this episode."""

@@ -156,8 +156,9 @@ class HeadlessEpisode:
                 brain.record_capture(event.evader_id, ended)
 
     def run(self, progress: Callable[[HeadlessEpisode], None] | None = None) -> dict[str, Any]:
-        """Step to the end. The first tick builds the map's lazy tables; the rest run
-        with every object alive by then frozen (``frozen_after_set_up``)."""
+        """Step to the end. The first tick makes what is built on first use (the robots'
+        shared state, rows, caches); the rest run with every object alive by then
+        frozen (``frozen_after_set_up``)."""
         started = time.perf_counter()
         if not self.done:
             self._step_and_report(progress)

@@ -16,19 +16,16 @@ from .attributes import PredatorAttributes
 
 
 class Columns(Protocol):
-    """One robot's attributes by position in ``evader_ids`` (``AttributeColumns`` of
-    the robot, or ``LazyColumns``, which computes them when read)."""
+    """One robot's attributes by evader id (``AttributeColumns`` of the robot, or
+    ``LazyColumns``, which computes them when read)."""
 
     predator_id: int
     busy: bool
     evader_ids: Sequence[int]
 
-    def values(self, k: int) -> tuple[float, float, float, int, float]:
-        """(force, cab, eli, path length, cost) for ``evader_ids[k]``."""
-        ...
-
     def value_of(self, evader_id: int) -> tuple[float, float, float, int, float] | None:
-        """``values`` of ``evader_id``, None when the robot does not remember it."""
+        """(force, cab, eli, path length, cost) of ``evader_id``, None when the robot
+        does not remember it."""
         ...
 
 
@@ -43,23 +40,11 @@ class AttributeTable(Mapping[tuple[int, int], PredatorAttributes]):
             if c.predator_id in self._robots:
                 raise ValueError(f"predator {c.predator_id} has two sets of columns")
             self._robots[c.predator_id] = c
-        self._index: dict[int, dict[int, int]] = {}  # built per robot on first read
-
-    def _position(self, key: tuple[int, int]) -> tuple[Columns, int] | None:
-        pid, eid = key
-        robot = self._robots.get(pid)
-        if robot is None:
-            return None
-        index = self._index.get(pid)
-        if index is None:
-            index = self._index[pid] = {e: k for k, e in enumerate(robot.evader_ids)}
-        k = index.get(eid)
-        return None if k is None else (robot, k)
 
     def get(self, key, default=None):
-        # By evader id, not position: the coordinator asks about every available robot
-        # for each waiting evader, and a position index per robot (built on first read,
-        # about 230 robots a tick at 512) cost more than the look-ups it served.
+        # By evader id: the coordinator asks about every available robot for each
+        # waiting evader, and a position index per robot (built on first read, about
+        # 230 robots a tick at 512) cost more than the look-ups it served.
         pid, eid = key
         c = self._robots.get(pid)
         found = None if c is None else c.value_of(eid)
@@ -75,7 +60,9 @@ class AttributeTable(Mapping[tuple[int, int], PredatorAttributes]):
         return record
 
     def __contains__(self, key) -> bool:
-        return self._position(key) is not None
+        pid, eid = key
+        robot = self._robots.get(pid)
+        return robot is not None and eid in robot.evader_ids  # no values computed
 
     def __iter__(self) -> Iterator[tuple[int, int]]:
         for pid, c in self._robots.items():

@@ -176,34 +176,19 @@ def spin_group(robots: list, hub=None, period: float = 0.1) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    import rclpy
-    from rclpy.executors import ExternalShutdownException
     from rclpy.utilities import remove_ros_args
 
-    from pursuit_sim.ros_interface import ParameterError, teardown
+    from pursuit_sim.ros_interface import run_main
 
     argv = sys.argv if argv is None else argv
     args = parse_args(remove_ros_args(argv)[1:])
-    rclpy.init(args=argv)
-    nodes: list = []
-    status = 1  # an unexpected error: its traceback follows the teardown
-    try:
+
+    def body(nodes: list) -> None:
         robots, hub = make_nodes(args.ids, args.prefix)
-        nodes = [*robots, hub]
+        nodes.extend([*robots, hub])
         spin_group(robots, hub)
-        status = 0
-    except ParameterError as error:
-        print(f"predator_group_node: {error}", file=sys.stderr)
-        status = 2
-    except ValueError as error:
-        print(f"predator_group_node: invalid parameter: {error}", file=sys.stderr)
-        status = 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        status = 0
-    finally:
-        teardown("predator_group_node", status, *(node.destroy_node for node in nodes),
-                 rclpy.try_shutdown)
-    return status
+
+    return run_main("predator_group_node", body, argv)
 
 
 if __name__ == "__main__":

@@ -306,18 +306,30 @@ def run_node(prog: str, make_node, done, linger: float = 0.0, argv=None) -> int:
     optionally keep spinning ``linger`` s (so late readers get the last messages), and
     always clean up (``teardown``). A bad parameter is one line on stderr and exit
     status 2."""
-    import rclpy
-    from rclpy.executors import ExternalShutdownException
-
-    rclpy.init(args=argv)
-    node = None
-    status = 1  # an unexpected error: its traceback follows the teardown
-    try:
+    def body(nodes: list) -> None:
         node = make_node()
+        nodes.append(node)
         spin_until(node, lambda: done(node), node.executor_kind)
         if linger > 0:
             until = time.monotonic() + linger
             spin_until(node, lambda: time.monotonic() >= until, node.executor_kind, 0.05)
+
+    return run_main(prog, body, argv)
+
+
+def run_main(prog: str, body: Callable[[list], None], argv=None) -> int:
+    """rclpy initialised for ``body(nodes)``, which appends each node it makes and
+    returns when the process's work is done; its errors as exit statuses (a bad
+    parameter: one line on stderr, 2; Ctrl-C or an external shutdown: 0); then the
+    nodes destroyed and rclpy shut down under ``teardown``."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+
+    rclpy.init(args=argv)
+    nodes: list = []
+    status = 1  # an unexpected error: its traceback follows the teardown
+    try:
+        body(nodes)
         status = 0
     except ParameterError as error:
         print(f"{prog}: {error}", file=sys.stderr)
@@ -328,6 +340,5 @@ def run_node(prog: str, make_node, done, linger: float = 0.0, argv=None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         status = 0
     finally:
-        teardown(prog, status, *([node.destroy_node] if node is not None else []),
-                 rclpy.try_shutdown)
+        teardown(prog, status, *(node.destroy_node for node in nodes), rclpy.try_shutdown)
     return status
