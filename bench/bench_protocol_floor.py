@@ -7,11 +7,20 @@ sightings + attributes from every robot -> teams relaying every robot's sighting
 an action from every robot -> next tick), but the nodes only answer: no validation, no
 brains, no world step. ``--payload paper`` fills the messages as at the paper's setting
 (10 robots' poses, 4 evaders, 4 teams, one sighting a robot); ``--payload empty`` sends
-the same types with empty sequences. The figure bounds what any node logic can reach
-with this protocol on this machine: a pursuit over ROS cannot tick faster than this.
+the same types with empty sequences. Two more split the paper's cost between the wire
+and the conversion of messages to and from Python objects:
+
+* ``--payload raw``: the paper's bytes on the wire, but no message converted except the
+  world state (the rest serialized once, published as bytes, taken as bytes and only
+  counted): what the protocol costs when a message costs nothing in Python;
+* ``--payload rosbags``: every message taken as bytes and decoded by rosbags' CDR codec,
+  built as rosbags dataclasses and encoded by it, instead of rclpy's conversion.
+
+The figure bounds what any node logic can reach with this protocol on this machine: a
+pursuit over ROS cannot tick faster than this.
 
     . env.sh && python bench/bench_protocol_floor.py [--robots 10] [--ticks 500]
-        [--payload paper|empty|both] [--variant full,merged,one-hop]
+        [--payload paper,rosbags,raw,empty | both] [--variant full,merged,one-hop]
 """
 
 from __future__ import annotations
@@ -26,41 +35,22 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 VARIANTS = ("full", "merged", "one-hop")
+PAYLOADS = ("paper", "rosbags", "raw", "empty")
 STALL_SECONDS = 10.0  # a tick not closed this long after the last: the run stops, "stalled"
 sys.path.insert(0, str(ROOT / "tests" / "ros"))
+from floor_messages import messages  # noqa: E402  (bench/, beside this script)
 
 
-def _messages(n: int, paper: bool):
-    from pursuit_msgs.msg import (
-        AttributeArray,
-        Cell,
-        EvaderAttributes,
-        EvaderState,
-        Observation,
-        PredatorAction,
-        PredatorState,
-        Sighting,
-        SightingArray,
-        TeamAssignment,
-        WorldState,
-    )
-    m = 4 if paper else 0
-    state = WorldState(width=36, height=25, topology="torus", predators=[
-        PredatorState(id=i, cell=Cell(x=i, y=i), online=True) for i in range(n)],
-        evaders=[EvaderState(id=j, type=j + 1, cell=Cell(x=j, y=1)) for j in range(m)])
-    seen = [EvaderState(id=0, type=1, cell=Cell(x=1, y=1))] if paper else []
-    sighting = [Sighting(evader_id=0, evader_type=1, cell=Cell(x=1, y=1))] if paper else []
-    attributes = [EvaderAttributes(evader_id=j, evader_type=j + 1, force=0.5, cab=0.5,
-                                   eligibility=0.5, path_length=4, cost=3.0)
-                  for j in range(m)]
-    teams = [TeamAssignment(evader_id=j, evader_type=j + 1, members=list(range(j + 1)),
-                            strategy="association", rule="a1^b2 => c3", support=0.5,
-                            confidence=0.7) for j in range(m)]
-    return {"state": state, "observation": lambda i, t: Observation(
-        tick=t, predator_id=i, evaders=seen), "sightings": lambda i, t: SightingArray(
-        tick=t, predator_id=i, sightings=sighting), "attributes": lambda i, t: AttributeArray(
-        tick=t, predator_id=i, attributes=attributes), "teams": teams,
-        "action": lambda i, t: PredatorAction(tick=t, predator_id=i)}
+def _subscribe(node, codec, kind, topic, callback, qos, raw=False):
+    """A subscription; with a codec, a raw one whose bytes the codec decodes."""
+    if codec is None:
+        return node.create_subscription(kind, topic, callback, qos, raw=raw)
+    return node.create_subscription(kind, topic, lambda b: callback(codec.decode(b, kind)),
+                                    qos, raw=True)
+
+
+def _send(publisher, codec, message) -> None:
+    publisher.publish(message if codec is None else codec.encode(message))
 
 
 def _spin(node, done) -> None:
@@ -73,7 +63,14 @@ def _spin(node, done) -> None:
         executor.spin_once(timeout_sec=0.1)
 
 
-def robot(i: int, n: int, paper: bool, variant: str) -> None:
+def _tick_of(msg, count: list[int]) -> int:
+    """A message's tick; a raw one (bytes) is the count-th of its topic (lockstep: one
+    a tick, none lost, so the n-th message answers tick n - 1)."""
+    count[0] += 1
+    return count[0] - 1 if isinstance(msg, bytes) else msg.tick
+
+
+def robot(i: int, n: int, payload: str, variant: str) -> None:
     import rclpy
     from pursuit_msgs.msg import (
         AttributeArray,
@@ -88,23 +85,25 @@ def robot(i: int, n: int, paper: bool, variant: str) -> None:
     from pursuit_sim.ros_interface import PROTOCOL_QOS, WATCHED_QOS, Topics
 
     rclpy.init()
-    node, t, make = Node(f"robot_{i}"), Topics(), _messages(n, paper)
+    raw = payload == "raw"
+    node, t, (_, make, codec) = Node(f"robot_{i}"), Topics(), messages(n, payload)
     sight = node.create_publisher(SightingArray, t.sightings, PROTOCOL_QOS)
     attr = node.create_publisher(AttributeArray, t.attributes, PROTOCOL_QOS)
     act = node.create_publisher(PredatorAction, t.action(i), WATCHED_QOS)
     seen: dict[str, int] = {"state": -1, "obs": -1, "sensed": -1}
+    counts = {"obs": [0], "teams": [0]}
     finished = []
 
     def sense() -> None:
         tick = seen["state"]
         if variant == "one-hop" and tick > seen["sensed"]:
             seen["sensed"] = tick
-            act.publish(make["action"](i, tick))
+            _send(act, codec, make["action"](i, tick))
         elif tick == seen["obs"] and tick > seen["sensed"]:
             seen["sensed"] = tick
-            sight.publish(make["sightings"](i, tick))
+            _send(sight, codec, make["sightings"](i, tick))
             if variant == "full":
-                attr.publish(make["attributes"](i, tick))
+                _send(attr, codec, make["attributes"](i, tick))
 
     def on_state(msg) -> None:
         if msg.finished:
@@ -114,18 +113,20 @@ def robot(i: int, n: int, paper: bool, variant: str) -> None:
         sense()
 
     def on_obs(msg) -> None:
-        seen["obs"] = msg.tick
+        seen["obs"] = _tick_of(msg, counts["obs"])
         sense()
 
-    node.create_subscription(WorldState, t.world_state, on_state, PROTOCOL_QOS)
-    node.create_subscription(Observation, t.observation(i), on_obs, PROTOCOL_QOS)
-    node.create_subscription(TeamAssignmentArray, t.teams,
-                             lambda msg: act.publish(make["action"](i, msg.tick)), WATCHED_QOS)
+    def on_teams(msg) -> None:
+        _send(act, codec, make["action"](i, _tick_of(msg, counts["teams"])))
+
+    _subscribe(node, codec, WorldState, t.world_state, on_state, PROTOCOL_QOS)
+    _subscribe(node, codec, Observation, t.observation(i), on_obs, PROTOCOL_QOS, raw=raw)
+    _subscribe(node, codec, TeamAssignmentArray, t.teams, on_teams, WATCHED_QOS, raw=raw)
     _spin(node, lambda: bool(finished))
     rclpy.try_shutdown()
 
 
-def coordinator(n: int, paper: bool, variant: str) -> None:
+def coordinator(n: int, payload: str, variant: str) -> None:
     import rclpy
     from pursuit_msgs.msg import AttributeArray, SightingArray, TeamAssignmentArray, WorldState
     from rclpy.node import Node
@@ -133,7 +134,8 @@ def coordinator(n: int, paper: bool, variant: str) -> None:
     from pursuit_sim.ros_interface import PROTOCOL_QOS, WATCHED_QOS, Topics, fan_in_qos
 
     rclpy.init()
-    node, t, make = Node("coordinator"), Topics(), _messages(n, paper)
+    raw = payload == "raw"
+    node, t, (_, make, codec) = Node("coordinator"), Topics(), messages(n, payload)
     teams = node.create_publisher(TeamAssignmentArray, t.teams, WATCHED_QOS)
     box = {"tick": -1, "sightings": {}, "attributes": 0, "finished": False}
 
@@ -141,8 +143,7 @@ def coordinator(n: int, paper: bool, variant: str) -> None:
         attributes = n if variant == "full" else 0
         if box["tick"] >= 0 and len(box["sightings"]) == n and box["attributes"] == attributes:
             relay = [box["sightings"][k] for k in sorted(box["sightings"])]
-            teams.publish(TeamAssignmentArray(tick=box["tick"], teams=make["teams"],
-                                              sightings=relay))
+            _send(teams, codec, make["teams"](relay, box["tick"]))
             box.update(tick=-1, sightings={}, attributes=0)
 
     def on_state(msg) -> None:
@@ -151,21 +152,22 @@ def coordinator(n: int, paper: bool, variant: str) -> None:
         maybe_form()
 
     def on_sightings(msg) -> None:
-        box["sightings"][msg.predator_id] = msg
+        box["sightings"][len(box["sightings"]) if raw else msg.predator_id] = msg
         maybe_form()
 
     def on_attributes(msg) -> None:
         box["attributes"] += 1
         maybe_form()
 
-    node.create_subscription(WorldState, t.world_state, on_state, PROTOCOL_QOS)
-    node.create_subscription(SightingArray, t.sightings, on_sightings, fan_in_qos(n))
-    node.create_subscription(AttributeArray, t.attributes, on_attributes, fan_in_qos(n))
+    _subscribe(node, codec, WorldState, t.world_state, on_state, PROTOCOL_QOS)
+    _subscribe(node, codec, SightingArray, t.sightings, on_sightings, fan_in_qos(n), raw=raw)
+    _subscribe(node, codec, AttributeArray, t.attributes, on_attributes, fan_in_qos(n),
+                             raw=raw)
     _spin(node, lambda: box["finished"])
     rclpy.try_shutdown()
 
 
-def world(n: int, ticks: int, paper: bool, variant: str) -> dict:
+def world(n: int, ticks: int, payload: str, variant: str) -> dict:
     import rclpy
     from pursuit_msgs.msg import Observation, PredatorAction, TeamAssignmentArray, WorldState
     from rclpy.node import Node
@@ -173,39 +175,39 @@ def world(n: int, ticks: int, paper: bool, variant: str) -> dict:
     from pursuit_sim.ros_interface import PROTOCOL_QOS, WATCHED_QOS, Topics
 
     rclpy.init()
-    node, t, make = Node("world"), Topics(), _messages(n, paper)
+    raw = payload == "raw"
+    node, t, (state, make, codec) = Node("world"), Topics(), messages(n, payload)
     state_pub = node.create_publisher(WorldState, t.world_state, PROTOCOL_QOS)
     obs_pubs = [node.create_publisher(Observation, t.observation(i), PROTOCOL_QOS)
                 for i in range(n)]
     box = {"tick": 0, "actions": 0, "teams": False, "start": 0.0, "end": 0.0}
-    state = make["state"]
 
     def begin() -> None:
         state.tick = box["tick"]
         state.finished = box["tick"] >= ticks
-        state_pub.publish(state)
+        _send(state_pub, codec, state)
         if state.finished:
             box["end"] = time.monotonic()
             return
         for i in range(n) if variant != "one-hop" else ():
-            obs_pubs[i].publish(make["observation"](i, box["tick"]))
+            _send(obs_pubs[i], codec, make["observation"](i, box["tick"]))
 
     def maybe_step() -> None:
         if box["actions"] == n and (box["teams"] or variant == "one-hop"):
             box.update(tick=box["tick"] + 1, actions=0, teams=False, moved=time.monotonic())
             begin()
 
-    def on_action(msg) -> None:
-        box["actions"] += msg.tick == box["tick"]
+    def on_action(msg) -> None:  # raw: lockstep, no robot acts ahead of its tick
+        box["actions"] += raw or msg.tick == box["tick"]
         maybe_step()
 
     def on_teams(msg) -> None:
-        box["teams"] = msg.tick == box["tick"]
+        box["teams"] = raw or msg.tick == box["tick"]
         maybe_step()
 
     for i in range(n):
-        node.create_subscription(PredatorAction, t.action(i), on_action, WATCHED_QOS)
-    node.create_subscription(TeamAssignmentArray, t.teams, on_teams, WATCHED_QOS)
+        _subscribe(node, codec, PredatorAction, t.action(i), on_action, WATCHED_QOS, raw=raw)
+    _subscribe(node, codec, TeamAssignmentArray, t.teams, on_teams, WATCHED_QOS, raw=raw)
     deadline = time.monotonic() + 120
     readers = n if variant == "one-hop" else n + 1
     while (state_pub.get_subscription_count() < readers
@@ -221,7 +223,7 @@ def world(n: int, ticks: int, paper: bool, variant: str) -> dict:
     if stalled:  # nothing has timeouts here: a lost or unmatched sample stops the ring
         box["end"] = time.monotonic()
         state.finished = True
-        state_pub.publish(state)
+        _send(state_pub, codec, state)
     time.sleep(0.5)  # the final state reaches everyone
     rclpy.try_shutdown()
     done = box["tick"]
@@ -237,7 +239,7 @@ def measure(robots: int, ticks: int, payload: str, variant: str) -> dict:
         subprocess.Popen([*base, "--role", "coordinator"])]
     children += [subprocess.Popen([*base, "--role", f"robot:{i}"]) for i in range(robots)]
     try:
-        return world(robots, ticks, payload == "paper", variant)
+        return world(robots, ticks, payload, variant)
     finally:
         deadline = time.monotonic() + 20  # for all of them, then the rest are killed
         for child in children:
@@ -252,7 +254,11 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robots", type=int, default=10)
     parser.add_argument("--ticks", type=int, default=500)
-    parser.add_argument("--payload", choices=("paper", "empty", "both"), default="paper")
+    parser.add_argument("--payload", default="paper",
+                        help="comma list of: paper (the paper's messages), rosbags (the "
+                             "same, converted by rosbags' codec instead of rclpy), raw (the "
+                             "paper's bytes, no conversion but the world state's), empty "
+                             "(empty sequences); both = paper,empty; default paper")
     parser.add_argument("--variant", default=",".join(VARIANTS),
                         help="comma list of: full (the pursuit's protocol), merged (one "
                              "robot message, sightings, instead of two), one-hop "
@@ -263,19 +269,20 @@ def main() -> int:
     variants = args.variant.split(",")
     if not set(variants) <= set(VARIANTS):
         parser.error(f"--variant: each of {', '.join(VARIANTS)}, got {args.variant!r}")
+    payloads = ("paper", "empty") if args.payload == "both" else tuple(args.payload.split(","))
+    if not set(payloads) <= set(PAYLOADS):
+        parser.error(f"--payload: each of {', '.join(PAYLOADS)}, or both, got {args.payload!r}")
     if args.role:
-        paper, variant = args.payload == "paper", variants[0]
         if args.role == "coordinator":
-            coordinator(args.robots, paper, variant)
+            coordinator(args.robots, payloads[0], variants[0])
         else:
-            robot(int(args.role.split(":")[1]), args.robots, paper, variant)
+            robot(int(args.role.split(":")[1]), args.robots, payloads[0], variants[0])
         return 0
     from domain_coordinator import domain_id
 
     from pursuit_bringup.launch_pursuit import discovery_environment
 
     rows = []
-    payloads = ("paper", "empty") if args.payload == "both" else (args.payload,)
     with domain_id() as did:
         os.environ["ROS_DOMAIN_ID"] = str(did)
         os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")

@@ -43,6 +43,6 @@ run team_formation bench/bench_team_formation.py --repeats "$repeats"
 run ros_ticks bench/bench_ros_ticks.py --seeds 3
 run first_ticks bench/bench_first_ticks.py
 run ros_sweep bench/bench_ros_ticks.py --sweep --counts "$counts" --groups "$groups"
-run protocol_floor bench/bench_protocol_floor.py --ticks "$floor_ticks"
+run protocol_floor bench/bench_protocol_floor.py --ticks "$floor_ticks" --payload paper,raw
 python bench/report.py "$out" --doc docs/performance.md
 echo "run_all.sh: results in $out; tables written to docs/performance.md"
