@@ -7,7 +7,8 @@ sightings + attributes from every robot -> teams relaying every robot's sighting
 an action from every robot -> next tick), but the nodes only answer: no validation, no
 brains, no world step. ``--payload paper`` fills the messages as at the paper's setting
 (10 robots' poses, 4 evaders, 4 teams, one sighting a robot); ``--payload empty`` sends
-the same types with empty sequences. Two more split the paper's cost between the wire
+the same messages with no evaders, sightings, attributes or teams (the poses and the
+relay's ten arrays stay). Two more split the paper's cost between the wire
 and the conversion of messages to and from Python objects:
 
 * ``--payload raw``: the paper's bytes on the wire, but no message converted except the
@@ -20,7 +21,8 @@ The figure bounds what any node logic can reach with this protocol on this machi
 pursuit over ROS cannot tick faster than this.
 
     . env.sh && python bench/bench_protocol_floor.py [--robots 10] [--ticks 500]
-        [--payload paper,rosbags,raw,empty | both] [--variant full,merged,one-hop]
+        [--payload paper] [--variant full,merged,one-hop]   (--payload: a comma list of
+        paper, rosbags, raw, empty, or both = paper,empty)
 """
 
 from __future__ import annotations
@@ -221,7 +223,7 @@ def world(n: int, ticks: int, payload: str, variant: str) -> dict:
     _spin(node, lambda: box["end"] > 0 or time.monotonic() - box["moved"] > STALL_SECONDS)
     stalled = box["end"] == 0
     if stalled:  # nothing has timeouts here: a lost or unmatched sample stops the ring
-        box["end"] = time.monotonic()
+        box["end"] = box["moved"]  # the rate up to the last tick closed, not the wait
         state.finished = True
         _send(state_pub, codec, state)
     time.sleep(0.5)  # the final state reaches everyone

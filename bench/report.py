@@ -85,8 +85,9 @@ def render(r: dict[str, dict], folder: Path) -> str:
     if "protocol_floor" in r:
         fl = r["protocol_floor"]
         out += [f"The protocol alone (`bench_protocol_floor.py`: {fl['robots']} robot "
-                "processes, the same messages, QoS and executor, nodes that only answer; "
-                "the ceiling of any node logic):", ""]
+                "processes, the same message types, QoS and executor, nodes that only answer; "
+                "the ceiling of any node logic; messages \"raw\": the paper's bytes, taken "
+                "and sent unconverted):", ""]
         out += table(["protocol", "messages", "ticks", "seconds", "ticks/s", "stalled"],
                      [[x["variant"], x["payload"], x["ticks"], x["seconds"], x["ticks_per_s"],
                        x["stalled"]] for x in fl["results"]])

@@ -3,7 +3,7 @@
 # benchmark extra (requirements/bench.txt, PettingZoo) into .venv, runs each bench,
 # keeps its output in bench/results/<stamp>/<bench>.txt and its JSON line in
 # <bench>.json, then rewrites the tables of docs/performance.md from them
-# (bench/report.py). About 25 minutes on 2 loaded cores.
+# (bench/report.py). 6 to 9 minutes here (7 min 22 s for 20261213-212511).
 # Usage: bench/run_all.sh [--quick]   (--quick: fewer seeds, steps and ticks; a smoke run)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
