@@ -9,11 +9,13 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 quick=0
-case "${1:-}" in
-  --quick) quick=1 ;;
-  "") ;;
-  *) echo "run_all.sh: unknown option '$1' (allowed: --quick)" >&2; exit 2 ;;
-esac
+for arg in "$@"; do
+  case "$arg" in
+    --quick) quick=1 ;;
+    -h|--help) sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "run_all.sh: unknown option '$arg' (allowed: --quick)" >&2; exit 2 ;;
+  esac
+done
 scripts/setup.sh
 # shellcheck disable=SC1091
 . ./env.sh

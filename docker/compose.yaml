@@ -37,22 +37,22 @@ services:
     <<: *node
     command: >-
       ros2 run pursuit_predator predator_node --ros-args -r __ns:=/pursuit/predator_0
-      -p id:=0 -p n_predators:=4
+      -p id:=0 -p n_predators:=4 -p motion:=joint
   predator_1:
     <<: *node
     command: >-
       ros2 run pursuit_predator predator_node --ros-args -r __ns:=/pursuit/predator_1
-      -p id:=1 -p n_predators:=4
+      -p id:=1 -p n_predators:=4 -p motion:=joint
   predator_2:
     <<: *node
     command: >-
       ros2 run pursuit_predator predator_node --ros-args -r __ns:=/pursuit/predator_2
-      -p id:=2 -p n_predators:=4
+      -p id:=2 -p n_predators:=4 -p motion:=joint
   predator_3:
     <<: *node
     command: >-
       ros2 run pursuit_predator predator_node --ros-args -r __ns:=/pursuit/predator_3
-      -p id:=3 -p n_predators:=4
+      -p id:=3 -p n_predators:=4 -p motion:=joint
   recorder:
     <<: *node
     command: >-

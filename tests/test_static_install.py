@@ -87,6 +87,16 @@ def test_every_node_script_maps_to_an_installed_executable():
     assert found >= 4, "expected world, coordinator, predator and recorder scripts"
 
 
+@pytest.mark.parametrize("name", ["world", "coordinator", "predator", "recorder"])
+def test_node_script_help_describes_it_and_starts_no_node(name):
+    """--help prints the script's header and exits; a node would keep running (timeout)."""
+    result = subprocess.run(["bash", str(ROOT / "scripts" / f"{name}.sh"), "--help"],
+                            capture_output=True, text=True, timeout=30)
+    assert result.returncode == 0, result.stderr
+    assert f"Usage: scripts/{name}.sh" in result.stdout
+    assert "Runs: ros2 run " in result.stdout
+
+
 # -- the compose graph ---------------------------------------------------------------
 def _parameters(args: list[str]) -> dict[str, str]:
     return dict(args[i + 1].split(":=", 1) for i, a in enumerate(args) if a == "-p")

@@ -8,6 +8,14 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 pkg=$1 exe=$2
 shift 2
+# --help of a node script that names itself (PURSUIT_NODE_SCRIPT; the group node has its
+# own argparse help): its header, and where its parameters are listed.
+if [ -n "${PURSUIT_NODE_SCRIPT:-}" ] && { [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; }; then
+  grep '^# ' "$PURSUIT_NODE_SCRIPT" | sed 's/^# //'
+  echo "Runs: ros2 run $pkg $exe [--ros-args ...] (or install/$pkg/lib/$pkg/$exe)."
+  echo "Parameters: README.md, 'The ROS graph'; a run's params.yaml lists every one."
+  exit 0
+fi
 if [ -z "${PURSUIT_ENV_SOURCED:-}" ] && [ -f "$root/env.sh" ]; then
   # shellcheck disable=SC1091
   . "$root/env.sh"

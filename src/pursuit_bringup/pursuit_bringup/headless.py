@@ -19,7 +19,9 @@ from .options import parse_run_args
 
 def _extra_options(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
-    parser.add_argument("--out", default=None, help="folder for summary.json, episode.png")
+    parser.add_argument("--out", default=None,
+                        help="folder for summary.json, episode.json, episode.png (default: "
+                             "none, the summary is printed only)")
 
 
 def _progress(stream):

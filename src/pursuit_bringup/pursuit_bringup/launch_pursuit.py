@@ -18,6 +18,7 @@ import threading
 import time
 from datetime import datetime
 from pathlib import Path
+from typing import NoReturn
 
 from pursuit_sim.ros_interface import TEARDOWN_SECONDS
 
@@ -44,13 +45,19 @@ def _extra_options(parser) -> None:
                         help="redraw the grid in the terminal each tick (a TTY only)")
 
 
+def _refuse(message: str) -> NoReturn:
+    """A bad option: one line and exit status 2, as argparse does."""
+    print(f"run_pursuit: {message}", file=sys.stderr)
+    raise SystemExit(2)
+
+
 def _run_folder(root: Path, out: str | None) -> Path:
     if out:
         folder = Path(out).resolve()
         if folder.exists() and not folder.is_dir():
-            raise SystemExit(f"run_pursuit: --out: {folder} exists and is not a directory")
+            _refuse(f"--out: {folder} exists and is not a directory")
         if folder.exists() and any(folder.iterdir()):
-            raise SystemExit(f"run_pursuit: --out: {folder} exists and is not empty")
+            _refuse(f"--out: {folder} exists and is not empty (a run never overwrites one)")
     else:
         stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
         folder = root / "runs" / stamp

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Sequence
 from dataclasses import replace
 from typing import NoReturn
 
@@ -61,8 +62,10 @@ def _types(text: str) -> tuple[int, ...]:
     return values
 
 
-def add_run_options(parser: argparse.ArgumentParser) -> None:
-    """The options of a pursuit run; defaults from the cores' own defaults."""
+def add_run_options(parser: argparse.ArgumentParser, motions: Sequence[str] = MOTIONS,
+                    policy_options: bool = True) -> None:
+    """The options of a pursuit run; defaults from the cores' own defaults. ``motions``
+    and ``policy_options`` narrow them for a command that runs only some (training)."""
     w = WorldConfig()
     add = parser.add_argument
     add("--width", type=int_at_least(3), default=w.width,
@@ -82,12 +85,14 @@ def add_run_options(parser: argparse.ArgumentParser) -> None:
         help="alert radius in cells (default %(default)s)")
     add("--strategy", choices=STRATEGIES, default="association",
         help="team formation (default %(default)s)")
-    add("--motion", choices=MOTIONS, default=RUN_DEFAULT_MOTION,
-        help="greedy, or Q-learning: joint (the paper's) or factored (default %(default)s)")
-    add("--policy", default="", metavar="FILE",
-        help="policy file of a Q-learning motion (default: the committed one)")
-    add("--learn-online", action="store_true",
-        help="Q-learning motions go on learning during the run")
+    add("--motion", choices=motions, default=RUN_DEFAULT_MOTION,
+        help=("greedy, or Q-learning: " if "greedy" in motions else "Q-learning: ")
+        + "joint (the paper's) or factored (default %(default)s)")
+    if policy_options:
+        add("--policy", default="", metavar="FILE",
+            help="policy file of a Q-learning motion (default: the committed one)")
+        add("--learn-online", action="store_true",
+            help="Q-learning motions go on learning during the run")
     add("--ticks", type=int_at_least(1), default=w.max_ticks,
         help="tick limit; an episode that reaches it is censored (default %(default)s)")
     add("--seed", type=int_at_least(0), default=w.seed, help="default %(default)s")
@@ -106,14 +111,15 @@ def run_config_from_args(args: argparse.Namespace) -> RunConfig:
         obstacle_ratio=args.obstacle_ratio, n_predators=args.predators, n_evaders=n_evaders,
         evader_types=types, evader_policy=args.evader_policy, radius=args.radius,
         max_ticks=args.ticks, seed=args.seed)
-    config = replace(config, motion=args.motion, policy_file=args.policy,
-                     learn_online=args.learn_online,
+    policy = getattr(args, "policy", "")
+    config = replace(config, motion=args.motion, policy_file=policy,
+                     learn_online=getattr(args, "learn_online", False),
                      coordinator=replace(base.coordinator, strategy=args.strategy))
     try:
         config.validate()
     except ValueError as error:
         raise ValueError(_name_option(str(error))) from None
-    if args.policy and config.motion == "greedy":
+    if policy and config.motion == "greedy":
         raise ValueError("--policy: only a Q-learning motion (joint, factored) uses a policy")
     try:
         load_motion_policy(config.motion, config.policy_file)

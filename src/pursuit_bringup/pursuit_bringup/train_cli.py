@@ -22,19 +22,28 @@ from .options import OneLineParser, add_run_options, run_config_from_args
 from .training import CURVE_COLUMNS, train
 
 TRAIN_TICKS = 500
+TRAIN_EPISODES = 400
 
 
 def _parser() -> OneLineParser:
     parser = OneLineParser(prog="experiment.sh train",
                            description="Train a Q-learning motion headless.")
-    add_run_options(parser)
+    add_run_options(parser, motions=LEARNERS, policy_options=False)  # it learns from scratch
     parser.set_defaults(ticks=TRAIN_TICKS)
-    parser.add_argument("--episodes", type=int, default=400, help="default %(default)s")
+    parser.add_argument("--episodes", type=int, default=TRAIN_EPISODES, help="default %(default)s")
     parser.add_argument("--out", required=True, help="the policy file to write (.json.gz)")
     for f in fields(Schedule):
         parser.add_argument("--" + f.name.replace("_", "-"), type=float, default=f.default,
                             help="default %(default)s")
     return parser
+
+
+def _schedule_option(message: str) -> str:
+    """Name the option of a schedule field the message starts with (--epsilon-start)."""
+    for f in fields(Schedule):
+        if message.startswith(f.name + " "):
+            return f"--{f.name.replace('_', '-')}: {message}"
+    return message
 
 
 def _stems(out: Path) -> tuple[Path, Path]:
@@ -46,10 +55,6 @@ def main(argv: list[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
     prog = parser.prog
-    if args.motion not in LEARNERS:
-        print(f"{prog}: --motion: must be one of {', '.join(LEARNERS)} (a learner), "
-              f"got {args.motion!r}", file=sys.stderr)
-        return 2
     if args.episodes < 1:
         print(f"{prog}: --episodes: must be an integer >= 1, got {args.episodes}",
               file=sys.stderr)
@@ -65,7 +70,7 @@ def main(argv: list[str] | None = None) -> int:
         schedule = Schedule(**{f.name: getattr(args, f.name) for f in fields(Schedule)})
         schedule.validate()
     except ValueError as error:
-        print(f"{prog}: {error}", file=sys.stderr)
+        print(f"{prog}: {_schedule_option(str(error))}", file=sys.stderr)
         return 2
     from tqdm import tqdm
 

@@ -14,9 +14,15 @@ from functools import cached_property
 
 import numpy as np
 import pandas as pd
-from mlxtend.frequent_patterns import apriori, association_rules, fpgrowth
 
 from .discretise import ITEMS, item_sort_key
+
+# mlxtend's fpcommon runs warnings.simplefilter("always", DeprecationWarning) on import,
+# which overrides the process's own filters (env.sh's PYTHONWARNINGS): the coordinator's
+# log then filled with other libraries' deprecation notes. The import is fenced so that
+# the filters are what they were before it.
+with warnings.catch_warnings():
+    from mlxtend.frequent_patterns import apriori, association_rules, fpgrowth
 
 # Thresholds are compared with a hair of slack so that support = count / n equals
 # R / n even where an implementation sums floats in another order.

@@ -18,6 +18,7 @@ from .grid import TOPOLOGIES
 EVADER_POLICIES = ("intelligent", "random")
 EVADER_TYPES = (1, 2, 3, 4)
 MAX_OBSTACLE_RATIO = 0.6
+MAX_SEED = 2**63 - 1  # the ROS runner passes the seed as an int64 parameter
 
 
 @dataclass(frozen=True)
@@ -105,6 +106,9 @@ class WorldConfig:
                   f"{self.evader_policy!r}")
         _check_int("max_ticks", self.max_ticks, 1)
         _check_int("seed", self.seed, 0)
+        if self.seed > MAX_SEED:
+            _fail(f"seed must be an integer <= {MAX_SEED} (a ROS integer parameter is 64-bit), "
+                  f"got {self.seed!r}")
         self._validate_weights()
         _check_positive("reward_exponent", self.reward_exponent)
         _check_int("obstacle_min_blob", self.obstacle_min_blob, 1)

@@ -59,12 +59,20 @@ def test_the_cli_writes_policy_curve_and_figure(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["--motion", "greedy", "--out", "x"], "--motion: must be one of joint, factored"),
+    (["--motion", "greedy", "--out", "x"], "argument --motion: invalid choice: 'greedy'"),
     (["--motion", "joint", "--episodes", "0", "--out", "x"], "--episodes"),
-    (["--motion", "joint", "--out", "x", "--epsilon-start", "2"], "epsilon_start"),
+    (["--motion", "joint", "--out", "x", "--epsilon-start", "2"],
+     "--epsilon-start: epsilon_start must be a number in [0, 1]"),
+    (["--motion", "joint", "--out", "x", "--policy", "p.json.gz"], "unrecognized arguments"),
+    (["--motion", "joint", "--out", "x", "--learn-online"], "unrecognized arguments"),
+    (["--motion", "joint", "--out", "x", "--seed", str(2**63)], "--seed: seed must be"),
 ])
 def test_bad_arguments_are_one_line(argv, message, capsys):
-    assert train_cli.main(argv) == 2
+    try:
+        status = train_cli.main(argv)
+    except SystemExit as stop:  # argparse's own refusals exit
+        status = stop.code
+    assert status == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
 

@@ -148,3 +148,17 @@ def test_one_hot_is_the_row_by_row_frame(transactions):
         expected = pd.DataFrame([[i in t for i in columns] for t in transactions],
                                 columns=list(columns), dtype=bool)
         assert_frame_equal(one_hot(transactions, columns), expected)
+
+
+def test_importing_the_miner_leaves_the_warning_filters_alone():
+    # mlxtend's import sets "always" for DeprecationWarning, which would override a
+    # process's own filters; a fresh interpreter shows what the import alone does.
+    import subprocess
+    import sys
+
+    code = ("import warnings; import pursuit_coordinator.mining; "
+            "print(any(f[0] == 'always' and f[2] is DeprecationWarning "
+            "for f in warnings.filters))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip() == "False"

@@ -56,6 +56,7 @@ def test_list_types_are_frozen_to_a_tuple():
      "evader_policy must be one of intelligent, random, got 'smart'"),
     ({"max_ticks": 0}, "max_ticks must be an integer >= 1, got 0"),
     ({"seed": -1}, "seed must be an integer >= 0, got -1"),
+    ({"seed": 2**63}, "seed must be an integer <= 9223372036854775807"),
     ({"l1": 0.5}, "l1 + l2 + l3 + l4 must sum to 1, got 1.1"),
     ({"l2": -0.2, "l1": 0.8}, "l2 must be a number in [0, 1], got -0.2"),
     ({"reward_exponent": 0}, "reward_exponent must be a number > 0, got 0"),

@@ -1,0 +1,41 @@
+"""The run options both runners share: a bad value is one line naming the option, exit 2.
+
+Driven through the headless runner's ``main`` (the ROS launcher parses the same options
+with the same ``parse_run_args``); nothing here starts an episode.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from pursuit_bringup import headless
+
+pytestmark = pytest.mark.unit
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--topology", "cube"], "argument --topology: invalid choice: 'cube'"),
+    (["--predators", "0"], "argument --predators: must be an integer >= 1, got 0"),
+    (["--width", "abc"], "argument --width: must be an integer >= 3, got 'abc'"),
+    (["--evader-types", "1,5"], "argument --evader-types: must be a comma list"),
+    (["--evader-types", "1,2"], "--evader-types: needs one type per evader (4), got 2"),
+    (["--evader-policy", "smart"], "argument --evader-policy: invalid choice: 'smart'"),
+    (["--motion", "foo"], "argument --motion: invalid choice: 'foo'"),
+    (["--seed", "-1"], "argument --seed: must be an integer >= 0, got -1"),
+    (["--seed", str(2**63)], "--seed: seed must be an integer <= 9223372036854775807"),
+    (["--motion", "greedy", "--policy", "p.json.gz"],
+     "--policy: only a Q-learning motion (joint, factored) uses a policy"),
+])
+def test_a_bad_value_is_one_line_naming_its_option(argv, message, capsys):
+    with pytest.raises(SystemExit) as stop:
+        headless.main(argv)
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("experiment.sh run: ") and message in err and err.count("\n") == 1
+
+
+def test_an_out_that_is_a_file_is_refused(tmp_path, capsys):
+    path = tmp_path / "a_file"
+    path.write_text("")
+    assert headless.main(["--out", str(path)]) == 2
+    assert "--out: " in capsys.readouterr().err
