@@ -118,6 +118,7 @@ class HeadlessEpisode:
         everything = [s for i in online for s in own[i]]
         self.registry.merge(reports_from(everything, world.grid.width))
         self.teams = self.coordinator.step(tick, self.registry.infos(), attributes, online)
+        self.coordinator.drain_events()  # the node logs them; kept, they would only grow
         teams = team_map(self.teams)
         actions = {}
         for i in online:

@@ -187,6 +187,10 @@ class CoordinatorNode(Node):
         attributes = {(a.predator_id, a.evader_id): a
                       for _, rows in self.attributes.in_order() for a in rows}
         teams = self.coordinator.step(tick, self.registry.infos(), attributes, self.online)
+        for event in self.coordinator.drain_events():  # --log-level debug shows them
+            self.get_logger().debug(f"tick {tick}: the team of evader {event.team.evader_id} "
+                                    f"{list(event.team.members)} closed at tick {event.tick}: "
+                                    f"{event.reason}")
         if self.teams_pub is None:  # the world started without waiting for us
             self.teams_pub = self.create_publisher(TeamAssignmentArray, self.topics.teams,
                                                    WATCHED_QOS)

@@ -293,7 +293,7 @@ class PredatorNode(PredatorFaults, Node):
         if invalid:
             self._drop("invalid", invalid)
             return
-        teams = teams_from_message(message, self.expected_predators, self._limits().max_evaders)
+        teams = teams_from_message(message)
         reason = self.teams_inbox.offer(message.tick, COORDINATOR, teams, lambda s: True)
         if reason:  # a stale, future or repeated relay brings no sightings either
             self._drop(reason, f"teams for tick {message.tick}")

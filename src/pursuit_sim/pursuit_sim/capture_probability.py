@@ -68,11 +68,6 @@ class CellScore:
 
 
 # -- the four terms ---------------------------------------------------------------------
-def adjacent_count(grid: Grid, cell: int, predators: Collection[int]) -> int:
-    """n_adj(c): predators in the 4-neighbourhood of ``cell``."""
-    return sum(1 for nb in grid.neighbours(cell) if nb in predators)
-
-
 def distance_term(grid: Grid, cell: int, predators: Iterable[int]) -> float:
     """DC(c) = sum of 1 / max(1, path distance) over the predators."""
     row = grid.distance_rows[cell]

@@ -140,10 +140,6 @@ class Grid:
         """Free 4-neighbours of ``cell`` in N, E, S, W order (the paper's A(x))."""
         return self._neighbours[cell]
 
-    def blocked_sides(self, cell: int) -> int:
-        """How many of the 4 sides are an obstacle or (bounded) the border."""
-        return 4 - len(self._neighbours[cell])
-
     # -- geometry --------------------------------------------------------------------
     def offset(self, a: int, b: int) -> tuple[int, int]:
         """The (dx, dy) from a to b, the shortest one on a torus."""

@@ -124,17 +124,10 @@ def from_cell(cell: Cell, width: int, height: int) -> int | None:
     return int(cell.y) * int(width) + int(cell.x)
 
 
-def teams_from_message(message, n_predators: int, n_evaders: int):
-    """``{evader_id: members}`` of a TeamAssignmentArray, or a one-line reason it is bad
-    (an evader or robot id out of range, a member listed twice)."""
-    teams = {}
-    for team in message.teams:
-        members = tuple(int(m) for m in team.members)
-        if not 0 <= team.evader_id < n_evaders or len(set(members)) != len(members) or any(
-                not 0 <= m < n_predators for m in members):
-            return f"team for evader {team.evader_id} with members {members}"
-        teams[int(team.evader_id)] = members
-    return teams
+def teams_from_message(message) -> dict[int, tuple[int, ...]]:
+    """``{evader_id: members}`` of a TeamAssignmentArray that ``validation.check_teams``
+    accepted (ids in range, no member twice, no evader twice)."""
+    return {int(team.evader_id): tuple(int(m) for m in team.members) for team in message.teams}
 
 
 def finite(*values: float) -> bool:

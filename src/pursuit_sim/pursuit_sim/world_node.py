@@ -271,7 +271,7 @@ class WorldNode(WorldFaults, Node):
         if invalid:
             self._drop("invalid", invalid)
             return
-        teams = teams_from_message(message, self.config.n_predators, self.config.n_evaders)
+        teams = teams_from_message(message)
         reason = self.teams_inbox.offer(message.tick, COORDINATOR, teams, lambda s: True)
         if reason:
             self._drop(reason, f"teams for tick {message.tick}")

@@ -87,12 +87,6 @@ def factored_states(features: Sequence[MemberFeature], free: int) -> list[int]:
     return states
 
 
-def factored_feature(state: int) -> MemberFeature:
-    """The (distance bucket, mask) inside a factored state index (its prior's input)."""
-    rest = state // ((MAX_CLOSE_OTHERS + 1) * FREE_SIDES)
-    return rest // MASK_VALUES, rest % MASK_VALUES
-
-
 def joint_state(features: Sequence[MemberFeature], free: int) -> str:
     """The joint learner's state key: c^'s free sides, then each member's features in
     id order (a string, so it is also the key in a policy file)."""
