@@ -1,12 +1,15 @@
 """The experiments' journal: every finished episode is kept as it ends, a rerun resumes
-from it with the same rows, a line cut by a kill is ignored, other policies refused."""
+from it with the same rows, a line cut by a kill is ignored, and an episode of other
+code or another policy is run again, never reused."""
 
 from __future__ import annotations
 
+import json
 from dataclasses import replace
 
 import pytest
 
+from pursuit_bringup.experiments import provenance, runner
 from pursuit_bringup.experiments.conditions import Settings, jobs_of
 from pursuit_bringup.experiments.runner import run_jobs
 
@@ -25,21 +28,46 @@ def small_jobs():
 
 def test_a_rerun_resumes_from_the_journal(tmp_path):
     jobs, journal = small_jobs(), tmp_path / "episodes.jsonl"
-    tag = {"policies": {}}
-    first, timing = run_jobs(jobs, 1, journal=journal, tag=tag)
+    first, timing = run_jobs(jobs, 1, journal=journal)
     assert timing.resumed == 0
     lines = journal.read_text().splitlines()
-    assert len(lines) == 1 + timing.unique_episodes
-    again, timing = run_jobs(jobs, 1, journal=journal, tag=tag)
+    assert len(lines) == timing.unique_episodes
+    again, timing = run_jobs(jobs, 1, journal=journal)
     assert timing.resumed == timing.unique_episodes and again == first
     # A kill mid-write leaves half a line and loses only the episodes after it.
     journal.write_text("\n".join(lines[:-1]) + "\n" + lines[-1][: len(lines[-1]) // 2])
-    resumed, timing = run_jobs(jobs, 1, journal=journal, tag=tag)
+    resumed, timing = run_jobs(jobs, 1, journal=journal)
     assert timing.resumed == timing.unique_episodes - 1 and resumed == first
 
 
-def test_a_journal_of_other_policies_is_refused(tmp_path):
+def test_episodes_of_other_code_or_policy_run_again(tmp_path, monkeypatch):
     jobs, journal = small_jobs()[:1], tmp_path / "episodes.jsonl"
-    run_jobs(jobs, 1, journal=journal, tag={"policies": {"joint": "a"}})
-    with pytest.raises(ValueError, match="other policies"):
-        run_jobs(jobs, 1, journal=journal, tag={"policies": {"joint": "b"}})
+    first, _ = run_jobs(jobs, 1, journal=journal)
+    monkeypatch.setattr(runner, "provenance", lambda config: "other code")
+    again, timing = run_jobs(jobs, 1, journal=journal)
+    assert timing.resumed == 0 and again == first  # run again: the same seeded episode
+    assert len(journal.read_text().splitlines()) == 2  # both kept, each with its own
+
+
+def test_a_journal_of_the_earlier_format_is_not_reused(tmp_path):
+    jobs, journal = small_jobs()[:1], tmp_path / "episodes.jsonl"
+    first, _ = run_jobs(jobs, 1, journal=journal)
+    entry = journal.read_text().splitlines()[0]
+    old = json.loads(entry)
+    del old["provenance"]  # how episodes were kept before: by config alone
+    journal.write_text(json.dumps({"tag": {"policies": {}}}) + "\n" + json.dumps(old) + "\n")
+    _, timing = run_jobs(jobs, 1, journal=journal)
+    assert timing.resumed == 0
+
+
+def test_the_code_digest_follows_the_episode_code_only(tmp_path, monkeypatch):
+    package = tmp_path / "fake_cores"
+    (package / "experiments").mkdir(parents=True)
+    (package / "__init__.py").write_text("STEP = 1\n")
+    (package / "experiments" / "report.py").write_text("TITLE = 'a'\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    first = provenance.sources_digest(("fake_cores",))
+    (package / "experiments" / "report.py").write_text("TITLE = 'b'\n")
+    assert provenance.sources_digest(("fake_cores",)) == first  # decides no episode
+    (package / "__init__.py").write_text("STEP = 2\n")
+    assert provenance.sources_digest(("fake_cores",)) != first

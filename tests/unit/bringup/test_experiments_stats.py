@@ -77,6 +77,9 @@ def test_verdicts():
     assert direction(Interval(-5, -9, -1, 10)).startswith("no (the opposite")
     assert size(Interval(20, 10, 30, 10), 18).startswith("yes")
     assert size(Interval(40, 30, 50, 10), 18).startswith("no")
+    # holding the claim and no gain at all decides nothing (docs/results/report.md's
+    # 4.9 % [-9.1, 21.2] read "yes" for the paper's 18 %)
+    assert size(Interval(4.9, -9.1, 21.2, 10), 18).startswith("not shown")
 
 
 def test_conditions_pair_the_seeds_and_share_arms():

@@ -128,8 +128,7 @@ def run(command: str, settings: Settings, out: Path, n_jobs: int, argv: list[str
     # On a terminal the bar redraws in place; into a log file, a line every 30 s.
     with tqdm(total=unique, desc=f"{command} ({len(jobs)} rows)", unit="ep",
               file=sys.stderr, mininterval=0.1 if sys.stderr.isatty() else 30) as bar:
-        rows, timing = run_jobs(jobs, n_jobs, bar.update, out / "episodes.jsonl",
-                                {"policies": used})
+        rows, timing = run_jobs(jobs, n_jobs, bar.update, out / "episodes.jsonl")
     for experiment in experiments:
         write_csv([r for r in rows if r["experiment"] == experiment],
                   out / f"{experiment}.csv")

@@ -40,8 +40,12 @@ def direction(better: Interval) -> str:
 
 
 def size(gain: Interval, claimed: float) -> str:
+    """Verdict on a claimed gain: "yes" only when the interval holds the claim and
+    excludes no gain at all; an interval holding both cannot tell them apart."""
+    if gain.contains(claimed) and gain.contains(0.0):
+        return f"not shown ({claimed:g}% is inside our interval, and so is 0%)"
     if gain.contains(claimed):
-        return f"yes ({claimed:g}% is inside our interval)"
+        return f"yes ({claimed:g}% is inside our interval, 0% is not)"
     return f"no ({claimed:g}% is outside our interval)"
 
 

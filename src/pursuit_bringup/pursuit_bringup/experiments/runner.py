@@ -10,8 +10,10 @@ finish close together.
 With a journal (``episodes.jsonl`` in the output folder) every finished episode is
 appended and flushed as it ends, so a run that is killed loses only the episodes in
 flight, and the same command run again resumes: episodes found in the journal are not
-run again (a seeded episode's outcome is a function of its config). The journal's first
-line records the policies used; a journal made with other policies is refused.
+run again. A seeded episode's outcome is a function of its config, the code of the
+cores and its policy's bytes (``provenance``), and the journal keeps each episode with
+all three: one of other code or another policy is run again, never reused, and
+experiments run one after another into one folder share it.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from ..csv_rows import write_rows_csv
 from ..episode import run_headless
 from ..run_config import RunConfig
 from .conditions import Job
+from .provenance import provenance
 
 # One row per episode. capture_time is the tick limit when the episode is censored
 # (flagged in `censored`): a lower bound of the true capture time, never dropped.
@@ -70,32 +73,32 @@ def job_row(job: Job, result: dict[str, Any]) -> dict[str, Any]:
 
 def run_jobs(jobs: Sequence[Job], n_jobs: int = 1,
              progress: Callable[[int], None] | None = None,
-             journal: Path | None = None, tag: dict[str, Any] | None = None
-             ) -> tuple[list[dict], Timing]:
+             journal: Path | None = None) -> tuple[list[dict], Timing]:
     """Every job's row, in the order of ``jobs``; ``progress(k)`` after k more episodes.
-    ``journal``/``tag``: see the module docstring."""
+    ``journal``: see the module docstring."""
     started = time.perf_counter()
     keys = [job.key() for job in jobs]
     unique: dict[str, RunConfig] = {}
     for key, job in zip(keys, jobs, strict=True):
         unique.setdefault(key, job.config)
-    results = read_journal(journal, tag or {}, set(unique)) if journal else {}
+    origin = {key: provenance(config) for key, config in unique.items()}
+    results = read_journal(journal, origin) if journal else {}
     resumed = len(results)
     if resumed and progress is not None:
         progress(resumed)
     order = sorted((k for k in unique if k not in results),
                    key=lambda k: -unique[k].world.n_evaders)
-    with _Journal(journal, tag or {}) as log:
+    with _Journal(journal) as log:
         if n_jobs <= 1:
             for key in order:
-                results[key] = log.add(key, outcome(unique[key]))
+                results[key] = log.add(key, origin[key], outcome(unique[key]))
                 _tick(progress)
         else:
             with ProcessPoolExecutor(max_workers=n_jobs) as pool:
                 futures = {pool.submit(outcome, unique[key]): key for key in order}
                 for future in as_completed(futures):
                     key = futures[future]
-                    results[key] = log.add(key, future.result())
+                    results[key] = log.add(key, origin[key], future.result())
                     _tick(progress)
     rows = [job_row(job, results[key][0]) for job, key in zip(jobs, keys, strict=True)]
     timing = Timing(len(jobs), len(unique), n_jobs, time.perf_counter() - started,
@@ -103,52 +106,42 @@ def run_jobs(jobs: Sequence[Job], n_jobs: int = 1,
     return rows, timing
 
 
-def read_journal(path: Path, tag: dict[str, Any], wanted: set[str]
+def read_journal(path: Path, wanted: dict[str, str]
                  ) -> dict[str, tuple[dict[str, Any], float]]:
-    """The finished episodes of an earlier run; ValueError (one line) for a journal of
-    other policies. A line cut short by a kill is ignored."""
+    """The finished episodes of earlier runs among ``wanted`` (key -> provenance): an
+    entry counts only with the same provenance. A line cut short by a kill, and the
+    entries of a journal written before episodes kept their provenance, are ignored."""
     if not path.is_file():
         return {}
-    lines = path.read_text().splitlines()
-    if not lines:
-        return {}
-    try:
-        header = json.loads(lines[0])
-    except ValueError:
-        header = None
-    if header != {"tag": tag}:
-        raise ValueError(f"{path} was written by a run with other policies; "
-                         "delete it to start again, or use another --out")
     found = {}
-    for line in lines[1:]:
+    for line in path.read_text().splitlines():
         try:
             entry = json.loads(line)
         except ValueError:
             continue  # the last line of a killed run
-        if entry.get("key") in wanted:
-            found[entry["key"]] = (entry["row"], float(entry["seconds"]))
+        key = entry.get("key") if isinstance(entry, dict) else None
+        if key in wanted and entry.get("provenance") == wanted[key]:
+            found[key] = (entry["row"], float(entry["seconds"]))
     return found
 
 
 class _Journal:
     """Appends each finished episode and flushes it (a no-op without a path)."""
 
-    def __init__(self, path: Path | None, tag: dict[str, Any]):
-        self.path, self.tag, self.handle = path, tag, None
+    def __init__(self, path: Path | None):
+        self.path, self.handle = path, None
 
     def __enter__(self) -> _Journal:
         if self.path is not None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            fresh = not self.path.is_file() or self.path.stat().st_size == 0
             self.handle = self.path.open("a")
-            if fresh:
-                self._write({"tag": self.tag})
         return self
 
-    def add(self, key: str, result: tuple[dict[str, Any], float]
+    def add(self, key: str, origin: str, result: tuple[dict[str, Any], float]
             ) -> tuple[dict[str, Any], float]:
         if self.handle is not None:
-            self._write({"key": key, "row": result[0], "seconds": result[1]})
+            self._write({"key": key, "provenance": origin, "row": result[0],
+                         "seconds": result[1]})
         return result
 
     def _write(self, entry: dict[str, Any]) -> None:
