@@ -1,4 +1,5 @@
-"""Suite-wide set-up: every DDS participant of this run lives in its own domain.
+"""Suite-wide set-up: every DDS participant of this run lives in its own domain, the
+property tests draw the same examples every run, and every test carries a marker.
 
 The domain id is reserved for the whole session with ros-jazzy-domain-coordinator (it
 holds a socket per id, so parallel runs on one machine never share a domain), and
@@ -11,6 +12,23 @@ from __future__ import annotations
 import os
 
 import pytest
+from hypothesis import settings
+
+# Property tests: the same examples every run (a failure reproduces), no per-example
+# deadline (a timed check is a benchmark's job; this machine's load varies).
+settings.register_profile("pursuit", derandomize=True, database=None, deadline=None)
+settings.load_profile("pursuit")
+SUITE_MARKERS = ("unit", "ros", "faults", "slow")
+
+
+def pytest_collection_modifyitems(config, items):
+    """A test without one of SUITE_MARKERS would run in neither `-m unit` nor
+    `-m "ros or faults"`: refuse it at collection."""
+    unmarked = [item.nodeid for item in items
+                if not any(item.get_closest_marker(m) for m in SUITE_MARKERS)]
+    if unmarked:
+        raise pytest.UsageError(f"tests without a marker ({', '.join(SUITE_MARKERS)}): "
+                                f"{', '.join(unmarked[:5])}")
 
 
 @pytest.fixture(scope="session", autouse=True)

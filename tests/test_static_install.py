@@ -331,7 +331,8 @@ def test_pip_file_misses_no_dependency():
 # -- shell scripts -------------------------------------------------------------------
 @pytest.mark.parametrize("script", SHELL_SCRIPTS, ids=lambda p: str(p.relative_to(ROOT)))
 def test_shell_script_parses(script):
-    result = subprocess.run(["bash", "-n", str(script)], capture_output=True, text=True)
+    result = subprocess.run(["bash", "-n", str(script)], capture_output=True, text=True,
+                            timeout=60)
     assert result.returncode == 0, result.stderr
 
 
@@ -346,5 +347,5 @@ def _shellcheck() -> str:
 @pytest.mark.parametrize("script", SHELL_SCRIPTS, ids=lambda p: str(p.relative_to(ROOT)))
 def test_shell_script_passes_shellcheck(script):
     result = subprocess.run([_shellcheck(), "-x", "--source-path=SCRIPTDIR", str(script)],
-                            cwd=ROOT, capture_output=True, text=True)
+                            cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stdout + result.stderr

@@ -20,6 +20,7 @@ from mcap.exceptions import EndOfFile
 from mcap.records import Message
 from mcap.stream_reader import StreamReader
 from pursuit_msgs.msg import Cell, EvaderState, PredatorState, WorldState
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
@@ -115,9 +116,9 @@ def wait_until_idle(pid: int, window: float = 1.0, timeout: float = 30.0) -> Non
     raise AssertionError(f"process {pid} never went idle")
 
 
-def recovered(staging_dir) -> tuple[int, int, int]:
-    """(messages, bytes of the file, bytes of its complete records) a killed recorder
-    left in its staging directory, read with the mcap stream reader up to the cut."""
+def recovered(staging_dir) -> tuple[int, int]:
+    """(messages, bytes of the file) a killed recorder left in its staging directory,
+    read with the mcap stream reader up to the cut."""
     files = [os.path.join(d, f) for d, _, fs in os.walk(staging_dir) for f in fs
              if f.endswith(".mcap")]
     assert len(files) == 1, files
@@ -129,7 +130,7 @@ def recovered(staging_dir) -> tuple[int, int, int]:
         except (EndOfFile, ValueError, EOFError):
             pass  # the cut: the rest was never written
         size = os.path.getsize(files[0])
-    return messages, size, size
+    return messages, size
 
 
 @pytest.mark.parametrize("n", [2000, 8000])
@@ -139,7 +140,7 @@ def test_sigkill_loses_the_unwritten_chunk_and_the_index(ros_context, executor, 
     try:
         stream.wait_for_reader()
         stream.send(n)
-        assert stream.pub.wait_for_all_acked() is not False
+        assert stream.pub.wait_for_all_acked(Duration(seconds=30)) is True
         wait_until_idle(process.pid)  # it has taken and written every message it got
         process.send_signal(signal.SIGKILL)
         process.wait(timeout=10)
@@ -149,11 +150,11 @@ def test_sigkill_loses_the_unwritten_chunk_and_the_index(ros_context, executor, 
     assert not (tmp_path / "bag").exists()  # never finished: no rosbag2 bag at all
     staging = [p for p in tmp_path.iterdir() if p.name.endswith(".recording")]
     assert len(staging) == 1
-    messages, size, _ = recovered(staging[0])
+    messages, size = recovered(staging[0])
     one = len(serialize_message(state(0)))
     lost = n - messages
     print(f"\nFIGURE recorder SIGKILL after {n} messages of {one} B: {messages} readable "
           f"from the {size} B left on disk, {lost} lost ({lost * one} B of payload); no "
           f"metadata.yaml, so no rosbag2 reader opens it")
-    assert 0 <= messages <= n
+    assert messages <= n  # nothing read twice; a run under one chunk leaves nothing
     assert lost * one <= 2**20 + 64 * 1024  # at most rosbags' 1 MiB chunk (plus buffers)

@@ -29,6 +29,18 @@ def leftovers(marker: str) -> list[str]:
     return [line for line in result.stdout.splitlines() if "pgrep" not in line]
 
 
+def _stop(process: subprocess.Popen) -> None:
+    """A launcher a failed test left running: SIGTERM (it stops what it started), then
+    SIGKILL."""
+    if process.poll() is None:
+        process.terminate()
+        try:
+            process.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.communicate()
+
+
 def test_run_pursuit_records_a_bag_and_matches_headless(tmp_path):
     out = tmp_path / "run"
     result = subprocess.run([str(ROOT / "scripts" / "run_pursuit.sh"), *SMALL, "--out",
@@ -57,14 +69,17 @@ def test_ctrl_c_stops_every_process_and_closes_the_bag(tmp_path):
                                 str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True)
     world_log = out / "logs" / "world.log"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and process.poll() is None:
-        if world_log.exists() and "tick 0" in world_log.read_text(errors="replace"):
-            break
-        time.sleep(0.2)
-    time.sleep(1.0)  # some ticks into the pursuit
-    process.send_signal(signal.SIGINT)
-    stdout, stderr = process.communicate(timeout=60)
+    try:
+        deadline, started = time.monotonic() + 120, False
+        while not started and time.monotonic() < deadline and process.poll() is None:
+            started = world_log.exists() and "tick 0" in world_log.read_text(errors="replace")
+            time.sleep(0.2)
+        assert started, "the world never reached tick 0"
+        time.sleep(1.0)  # some ticks into the pursuit
+        process.send_signal(signal.SIGINT)
+        stdout, stderr = process.communicate(timeout=60)
+    finally:
+        _stop(process)
     assert process.returncode == 130, stdout + stderr
     assert "interrupted" in stderr
     assert leftovers(str(tmp_path)) == []

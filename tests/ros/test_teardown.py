@@ -18,8 +18,8 @@ pytestmark = pytest.mark.ros
 def test_steps_run_in_order_and_nothing_exits():
     done, exits = [], []
     teardown("node", 0, lambda: done.append("destroy"), lambda: done.append("shutdown"),
-             seconds=5.0, exit_now=exits.append)
-    time.sleep(0.05)
+             seconds=0.1, exit_now=exits.append)
+    time.sleep(0.3)  # past the bound: a watchdog left running would have fired
     assert done == ["destroy", "shutdown"] and exits == []
 
 
@@ -41,7 +41,7 @@ def test_a_stuck_step_exits_with_the_status_after_the_bound(capsys):
 
 def test_a_failing_step_still_cancels_the_watchdog():
     exits = []
-    with pytest.raises(RuntimeError):
+    with pytest.raises(RuntimeError, match="boom"):
         teardown("node", 0, lambda: (_ for _ in ()).throw(RuntimeError("boom")),
                  seconds=0.1, exit_now=exits.append)
     time.sleep(0.3)

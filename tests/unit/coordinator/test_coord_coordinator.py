@@ -229,4 +229,4 @@ def test_core_does_not_import_rclpy():
         "import pursuit_coordinator.cbr, pursuit_coordinator.baselines;"
         "sys.exit('rclpy' in sys.modules)"
     )
-    subprocess.run([sys.executable, "-c", code], check=True)
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)

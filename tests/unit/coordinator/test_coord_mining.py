@@ -160,5 +160,5 @@ def test_importing_the_miner_leaves_the_warning_filters_alone():
             "print(any(f[0] == 'always' and f[2] is DeprecationWarning "
             "for f in warnings.filters))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True).stdout
+                         check=True, timeout=120).stdout
     assert out.strip() == "False"
