@@ -43,8 +43,15 @@ def parse_ids(text: str) -> list[int]:
     return ids
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """A bad argument is one line on stderr and exit status 2, as the other commands."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: {message}\n")
+
+
 def parse_args(argv: list[str]) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(prog="predator_group_node", description=__doc__.split(
+    parser = _OneLineParser(prog="predator_group_node", description=__doc__.split(
         "\n\n")[0])
     parser.add_argument("--ids", type=parse_ids, required=True,
                         help="robot ids: A:B (A to B-1) or a comma list")

@@ -163,3 +163,16 @@ def test_report_puts_every_claim_beside_our_number(tmp_path):
             width = line.count("|")
         else:
             assert line.count("|") == width, line
+
+
+def test_an_interval_says_when_bca_fell_back_to_percentile(monkeypatch):
+    from pursuit_bringup.experiments import statistics
+
+    real = statistics._bootstrap
+    monkeypatch.setattr(statistics, "_bootstrap", lambda f, a, b, method, seed: (
+        (float("nan"), float("nan")) if method == "BCa" else real(f, a, b, method, seed)))
+    gain = statistics.percent_improvement([1, 2, 3, 4], [2, 3, 4, 6], lower_is_better=True)
+    assert gain.low <= gain.value <= gain.high
+    assert gain.text().endswith("(percentile bootstrap: BCa undefined here)")
+    monkeypatch.undo()
+    assert statistics.percent_improvement([1, 2, 3, 4], [2, 3, 4, 6], True).note == ""

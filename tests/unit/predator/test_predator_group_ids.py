@@ -21,3 +21,12 @@ def test_ranges_and_lists():
 def test_bad_ids_are_refused(text):
     with pytest.raises(argparse.ArgumentTypeError):
         parse_ids(text)
+
+
+def test_a_bad_argument_is_one_line(capsys):
+    with pytest.raises(SystemExit) as stop:
+        parse_args(["--ids", "x"])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert err == ("predator_group_node: argument --ids: must be A:B or a comma list of "
+                   "integers, got 'x'\n")

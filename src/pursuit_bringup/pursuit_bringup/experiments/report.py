@@ -79,7 +79,7 @@ def fig2_section(r: Fig2, a_label: str) -> list[str]:
         "improvement is the share of B's mean capture time that A saves, 100 (mean B - "
         "mean A) / mean B; we give the team reward's and the pursuit benefit's "
         "improvement, 100 (mean A - mean B) / mean B, beside it. Intervals: paired "
-        "bootstrap over seeds (BCa).", "",
+        "bootstrap over seeds (BCa, unless an interval says otherwise).", "",
         *_head("paper's claim", "ours", "95% interval", "holds"),
         _row("A is better than B (capture time)",
              f"A saves {r.capture_time_gain.value:.1f}%",

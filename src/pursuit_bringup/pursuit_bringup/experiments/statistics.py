@@ -33,6 +33,7 @@ class Interval:
     low: float
     high: float
     n: int
+    note: str = ""  # said beside the interval (a bootstrap that fell back to percentile)
 
     def excludes_zero(self) -> bool:
         return self.low > 0 or self.high < 0
@@ -43,8 +44,9 @@ class Interval:
     def text(self, digits: int = 1, unit: str = "") -> str:
         if math.isnan(self.low):
             return f"{self.value:.{digits}f}{unit} (n = {self.n}, no interval)"
+        note = f" ({self.note})" if self.note else ""
         return (f"{self.value:.{digits}f}{unit} [{self.low:.{digits}f}, "
-                f"{self.high:.{digits}f}]")
+                f"{self.high:.{digits}f}]{note}")
 
 
 def mean_interval(values: Sequence[float], confidence: float = CONFIDENCE) -> Interval:
@@ -87,9 +89,11 @@ def percent_improvement(a: Sequence[float], b: Sequence[float], lower_is_better:
     if np.all(a - b == a[0] - b[0]) and np.all(b == b[0]):
         return Interval(value, value, value, len(a))
     low, high = _bootstrap(statistic, a, b, "BCa", seed)
-    if math.isnan(low) or math.isnan(high):
-        low, high = _bootstrap(statistic, a, b, "percentile", seed)
-    return Interval(value, low, high, len(a))
+    if not (math.isnan(low) or math.isnan(high)):
+        return Interval(value, low, high, len(a))
+    # BCa is undefined on some degenerate samples (no spread in its jackknife): say so.
+    low, high = _bootstrap(statistic, a, b, "percentile", seed)
+    return Interval(value, low, high, len(a), "percentile bootstrap: BCa undefined here")
 
 
 def _bootstrap(statistic, a, b, method: str, seed: int) -> tuple[float, float]:
