@@ -349,3 +349,19 @@ def test_shell_script_passes_shellcheck(script):
     result = subprocess.run([_shellcheck(), "-x", "--source-path=SCRIPTDIR", str(script)],
                             cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_a_real_ros_install_gets_the_stacks_fast_dds_profile(tmp_path):
+    """Without env.sh (ROS 2 from apt, the workspace sourced) the scripts still point
+    Fast DDS at config/fastdds.xml, unless the shell names a profile already."""
+    script = (f". {ROOT}/scripts/lib/load_env.sh; "
+              "unset FASTDDS_DEFAULT_PROFILES_FILE FASTRTPS_DEFAULT_PROFILES_FILE; "
+              f"export ROS_DISTRO=jazzy; pursuit_load_env {tmp_path} test; "
+              "echo \"$FASTDDS_DEFAULT_PROFILES_FILE|$FASTRTPS_DEFAULT_PROFILES_FILE\"; "
+              "export FASTDDS_DEFAULT_PROFILES_FILE=/mine.xml; "
+              f"pursuit_load_env {tmp_path} test; echo \"$FASTDDS_DEFAULT_PROFILES_FILE\"")
+    result = subprocess.run(["bash", "-c", script], capture_output=True, text=True,
+                            timeout=60)
+    assert result.returncode == 0, result.stderr
+    profile = f"{tmp_path}/src/pursuit_bringup/config/fastdds.xml"
+    assert result.stdout.splitlines() == [f"{profile}|{profile}", "/mine.xml"]

@@ -103,3 +103,29 @@ def test_a_graph_past_localhost_reach_discovers_every_robot(tmp_path):
     assert summary["faults"] == {} and summary["missed_actions"] == 0, summary["faults"]
     _, config = parse_run_args("test", options)
     assert comparable(summary) == comparable(run_headless(config))
+
+
+def test_a_second_pursuit_on_the_same_domain_is_refused(tmp_path):
+    """Its robots would answer the running world's ticks: run_pursuit starts nothing."""
+    import rclpy
+    from pursuit_msgs.msg import WorldState
+    from rclpy.context import Context
+
+    from pursuit_sim.ros_interface import PROTOCOL_QOS
+
+    context = Context()
+    rclpy.init(context=context)
+    try:
+        node = rclpy.create_node("other_world", context=context, namespace="/pursuit")
+        node.create_publisher(WorldState, "/pursuit/world_state", PROTOCOL_QOS)
+        out = tmp_path / "run"
+        result = subprocess.run([str(ROOT / "scripts" / "run_pursuit.sh"), *SMALL, "--out",
+                                 str(out)], capture_output=True, text=True, timeout=120,
+                                check=False)
+        node.destroy_node()
+    finally:
+        context.try_shutdown()
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert "another pursuit's world publishes /pursuit/world_state" in result.stderr
+    assert not (out / "logs").exists() and not (out / "params.yaml").exists()
+    assert leftovers(str(tmp_path)) == []

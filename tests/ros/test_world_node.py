@@ -134,3 +134,28 @@ def test_invalid_parameter_stops_the_node_with_one_line(args, words):
     assert result.returncode == 2, result.stderr
     lines = [line for line in result.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and words in lines[0] and "Traceback" not in result.stderr, lines
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--params-file", "/nonexistent/params.yaml"], "Couldn't parse params file"),
+    (["-p"], "Couldn't parse trailing -p flag"),
+])
+def test_bad_ros_arguments_stop_the_node_with_one_line_of_its_own(args, words):
+    result = subprocess.run([str(ROOT / "scripts" / "world.sh"), "--ros-args", *args],
+                            capture_output=True, text=True, timeout=60, check=False)
+    assert result.returncode == 2, result.stderr
+    ours = [line for line in result.stderr.splitlines() if line.startswith("world_node:")]
+    assert len(ours) == 1 and words in ours[0], result.stderr  # rcl logs one of its own
+    assert "Traceback" not in result.stderr
+
+
+def test_a_value_error_past_construction_is_a_bug_not_a_parameter():
+    from pursuit_sim.ros_interface import ParameterError, built
+
+    def bad() -> None:
+        raise ValueError("width must be an integer >= 3, got 2")
+
+    with pytest.raises(ParameterError, match="invalid parameter: width"):
+        built(bad)
+    with pytest.raises(KeyError):  # anything else passes through untouched
+        built(lambda: {}["x"])

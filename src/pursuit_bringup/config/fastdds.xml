@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  Fast DDS profile of the pursuit stack (env.sh and the docker image point
-  FASTRTPS_DEFAULT_PROFILES_FILE / FASTDDS_DEFAULT_PROFILES_FILE here).
+  Fast DDS profile of the pursuit stack (env.sh, and the scripts on a real ROS 2
+  install, point FASTRTPS_DEFAULT_PROFILES_FILE / FASTDDS_DEFAULT_PROFILES_FILE here;
+  the docker image uses docker/fastdds_udp.xml, UDP only with the same heartbeats).
 
   Why: the protocol's topics are reliable + transient_local. A sample written before a
   writer has matched a reader (DDS discovery is not symmetric in time) reaches that

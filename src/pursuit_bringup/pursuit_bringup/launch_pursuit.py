@@ -174,6 +174,8 @@ def run(argv: list[str] | None = None) -> int:
     group = ProcessGroup(folder / "logs", _environment())
     previous = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
     progress = ProgressLine(config, sys.stdout, view=args.view)
+    if progress.another_world():
+        _refuse_beside_another(folder, group, progress, previous, ours=args.out is None)
     print(f"run_pursuit: {n_robots} robots, {config.world.n_evaders} evaders, "
           f"{config.world.width}x{config.world.height} {config.world.topology}, strategy "
           f"{config.coordinator.strategy}, seed {config.seed} -> {folder}", flush=True)
@@ -204,6 +206,25 @@ def run(argv: list[str] | None = None) -> int:
         sys.stderr.flush()
         os._exit(status)
     return status
+
+
+def _refuse_beside_another(folder: Path, group: ProcessGroup, progress, previous,
+                           ours: bool) -> NoReturn:
+    """Another pursuit's world is on this domain: start nothing, and take back what this
+    run wrote (its parameters; the default run folder it made)."""
+    for sig, handler in previous.items():
+        signal.signal(sig, handler)
+    _stop_everything(group, progress)
+    for name in ("params.yaml", "config.json"):
+        (folder / name).unlink(missing_ok=True)
+    for empty in (folder / "logs", folder) if ours else (folder / "logs",):
+        try:
+            empty.rmdir()
+        except OSError:
+            pass  # not empty, or never made
+    domain = os.environ.get("ROS_DOMAIN_ID", "0")
+    _refuse(f"another pursuit's world publishes {PREFIX}/world_state on ROS_DOMAIN_ID="
+            f"{domain}; stop it, or give this run another ROS_DOMAIN_ID")
 
 
 def _stop_everything(group: ProcessGroup, progress, seconds: float = TEARDOWN_SECONDS) -> bool:

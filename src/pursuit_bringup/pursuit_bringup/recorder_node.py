@@ -32,7 +32,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 
-from pursuit_sim.ros_interface import teardown
+from pursuit_sim.ros_interface import steady_timer, teardown
 
 from .bag_io import (
     BagError,
@@ -138,7 +138,7 @@ class Recorder(Node):
         self._state_class = message_class(CONTRACT["world_state"][0])
         for name, (msgtype, profile) in CONTRACT.items():
             self._subscribe(f"{self.settings.prefix}/{name}", msgtype, profile)
-        self._discovery = self.create_timer(self.settings.discovery_period, self.discover)
+        self._discovery = steady_timer(self, self.settings.discovery_period, self.discover)
         # Last: nothing can fail after the bag exists (no spin has run yet).
         self.bag = BagWriter(self.settings.output, self.settings.storage, self.typestore)
         self.get_logger().info(f"recording {self.settings.prefix or '/'}/** to "
@@ -233,7 +233,7 @@ class Recorder(Node):
         self.finished = True
         self.get_logger().info("final world state received")
         if self.settings.stop_on_finish:
-            self._finish_timer = self.create_timer(self.settings.finish_grace, self.close)
+            self._finish_timer = steady_timer(self, self.settings.finish_grace, self.close)
 
     def close(self) -> None:
         """Finish the bag (idempotent); afterwards ``done`` is true."""

@@ -46,7 +46,7 @@ class ProgressLine:
         self.context = Context()
         rclpy.init(context=self.context)
         self.node = Node("run_monitor", context=self.context, namespace=prefix)
-        topics = Topics(prefix)
+        topics = self.topics = Topics(prefix)
         self.node.create_subscription(WorldState, topics.world_state, self._on_state,
                                       LATEST_QOS)
         self.node.create_subscription(TeamAssignmentArray, topics.teams, self._on_teams,
@@ -55,6 +55,17 @@ class ProgressLine:
             self.node.create_subscription(OccupancyGrid, topics.map, self._on_map, MAP_QOS)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
+
+    def another_world(self, seconds: float = 1.0) -> bool:
+        """True when a world already publishes this prefix's world_state on our domain
+        (another pursuit, or one left running), looked for over ``seconds`` of
+        discovery: its robots would answer ours, tick by tick."""
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            if self.node.count_publishers(self.topics.world_state) > 0:
+                return True
+            self.executor.spin_once(timeout_sec=0.05)
+        return False
 
     def _on_state(self, message: WorldState) -> None:
         self.tick = max(self.tick, message.tick)

@@ -34,6 +34,7 @@ from pursuit_sim.ros_interface import (
     fan_in_qos,
     finished_and_exiting,
     run_node,
+    steady_timer,
 )
 from pursuit_sim.validation import (
     MAX_CELLS,
@@ -90,7 +91,7 @@ class CoordinatorNode(Node):
         every_robot = fan_in_qos(self.expected_predators)
         self.create_subscription(SightingArray, t.sightings, self._on_sightings, every_robot)
         self.create_subscription(AttributeArray, t.attributes, self._on_attributes, every_robot)
-        self.create_timer(0.05, self._on_timer)
+        steady_timer(self, 0.05, self._on_timer)
 
     def _history(self) -> History:
         if not self.history_path:

@@ -185,13 +185,13 @@ def spin_group(robots: list, hub=None, period: float = 0.1) -> None:
 def main(argv: list[str] | None = None) -> int:
     from rclpy.utilities import remove_ros_args
 
-    from pursuit_sim.ros_interface import run_main
+    from pursuit_sim.ros_interface import built, run_main
 
     argv = sys.argv if argv is None else argv
     args = parse_args(remove_ros_args(argv)[1:])
 
     def body(nodes: list) -> None:
-        robots, hub = make_nodes(args.ids, args.prefix)
+        robots, hub = built(lambda: make_nodes(args.ids, args.prefix))
         nodes.extend([*robots, hub])
         spin_group(robots, hub)
 

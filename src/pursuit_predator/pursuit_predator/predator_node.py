@@ -44,6 +44,7 @@ from pursuit_sim.ros_interface import (
     finished_and_exiting,
     from_cell,
     run_node,
+    steady_timer,
     teams_from_message,
     to_cell,
 )
@@ -119,7 +120,7 @@ class PredatorNode(PredatorFaults, Node):
         self._init_faults()
         self.finished = False
         self._make_endpoints()
-        self.create_timer(0.05, self._on_timer)
+        steady_timer(self, 0.05, self._on_timer)
 
     def _make_endpoints(self) -> None:
         t, i = self.topics, self.predator_id

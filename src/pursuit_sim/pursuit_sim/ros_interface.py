@@ -242,6 +242,15 @@ def spin_until(node, done, kind: str = "events", period: float = 0.1) -> None:
         executor.shutdown()
 
 
+def steady_timer(node, period: float, callback):
+    """A timer on the steady clock: the protocol's waits are wall-clock (``Deadline``), and
+    a timer on the node's ROS clock would never fire under ``use_sim_time`` with nothing
+    publishing /clock."""
+    from rclpy.clock import Clock, ClockType
+
+    return node.create_timer(period, callback, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+
 # -- node life ------------------------------------------------------------------------------
 class DropLog:
     """Counts dropped messages by reason and logs the first of each kind only."""
@@ -288,6 +297,12 @@ def teardown(prog: str, status: int, *steps: Callable[[], object],
         timer.cancel()
 
 
+def _rcl_reason(error: Exception) -> str:
+    """rcl's message without its source locations (", at /path/file.c:123")."""
+    text = str(error).removeprefix("failed to initialize rcl: ")
+    return text.split(", at /")[0]
+
+
 def _give_up(prog: str, status: int, seconds: float, exit_now: Callable[[int], object]) -> None:
     print(f"{prog}: DDS teardown not done after {seconds:g} s (a Fast DDS deadlock, "
           f"eProsima/Fast-DDS#6502); exiting with status {status}", file=sys.stderr, flush=True)
@@ -300,7 +315,7 @@ def run_node(prog: str, make_node, done, linger: float = 0.0, argv=None) -> int:
     always clean up (``teardown``). A bad parameter is one line on stderr and exit
     status 2."""
     def body(nodes: list) -> None:
-        node = make_node()
+        node = built(make_node)
         nodes.append(node)
         spin_until(node, lambda: done(node), node.executor_kind)
         if linger > 0:
@@ -310,15 +325,30 @@ def run_node(prog: str, make_node, done, linger: float = 0.0, argv=None) -> int:
     return run_main(prog, body, argv)
 
 
+def built(make: Callable[[], object]):
+    """``make()``, a node's construction: a core's validation error there (ValueError,
+    naming the field) is a bad parameter. Past construction a ValueError is a bug, and
+    keeps its traceback."""
+    try:
+        return make()
+    except ValueError as error:
+        raise ParameterError(f"invalid parameter: {error}") from None
+
+
 def run_main(prog: str, body: Callable[[list], None], argv=None) -> int:
-    """rclpy initialised for ``body(nodes)``, which appends each node it makes and
-    returns when the process's work is done; its errors as exit statuses (a bad
-    parameter: one line on stderr, 2; Ctrl-C or an external shutdown: 0); then the
-    nodes destroyed and rclpy shut down under ``teardown``."""
+    """rclpy initialised for ``body(nodes)``, which appends each node it makes (through
+    ``built``) and returns when the process's work is done; its errors as exit statuses
+    (bad ROS arguments or a bad parameter: one line on stderr, 2; Ctrl-C or an external
+    shutdown: 0); then the nodes destroyed and rclpy shut down under ``teardown``."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
+    from rclpy.impl.implementation_singleton import rclpy_implementation
 
-    rclpy.init(args=argv)
+    try:
+        rclpy.init(args=argv)
+    except rclpy_implementation.RCLError as error:  # --params-file, -p, -r that rcl refuses
+        print(f"{prog}: bad ROS arguments: {_rcl_reason(error)}", file=sys.stderr)
+        return 2
     nodes: list = []
     status = 1  # an unexpected error: its traceback follows the teardown
     try:
@@ -326,9 +356,6 @@ def run_main(prog: str, body: Callable[[list], None], argv=None) -> int:
         status = 0
     except ParameterError as error:
         print(f"{prog}: {error}", file=sys.stderr)
-        status = 2
-    except ValueError as error:  # a core's validation: one line naming the parameter
-        print(f"{prog}: invalid parameter: {error}", file=sys.stderr)
         status = 2
     except (KeyboardInterrupt, ExternalShutdownException):
         status = 0

@@ -38,6 +38,7 @@ from .ros_interface import (
     declare_executor,
     declare_value,
     run_node,
+    steady_timer,
     teams_from_message,
 )
 from .ros_markers import MarkerBoard
@@ -104,7 +105,7 @@ class WorldNode(WorldFaults, Node):
         self._first_tick_time: float | None = None
         self._end_time: float | None = None
         self._make_endpoints()
-        self.create_timer(0.01, self._on_timer)
+        steady_timer(self, 0.01, self._on_timer)
         self.get_logger().info(
             f"world {self.config.width}x{self.config.height} {self.config.topology}, "
             f"{self.config.n_predators} predators, {self.config.n_evaders} evaders, "
