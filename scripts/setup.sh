@@ -66,10 +66,12 @@ stamp_ok() { [ -f "$stamps/$1" ] && [ "$(cat "$stamps/$1")" = "$2" ]; }
 stamp_set() { mkdir -p "$stamps"; printf '%s' "$2" > "$stamps/$1"; }
 
 make_venv() {
-  if [ -x "$venv/bin/python" ] && "$venv/bin/python" -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' 2>/dev/null; then
+  # A venv whose creation was cut short has a python but no pip: made again too.
+  if [ -x "$venv/bin/python" ] && "$venv/bin/python" -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' 2>/dev/null \
+      && "$venv/bin/python" -m pip --version >/dev/null 2>&1; then
     return 0
   fi
-  [ -e "$venv" ] && { say "removing $venv (not a Python 3.11 venv)"; rm -rf "$venv"; }
+  [ -e "$venv" ] && { say "removing $venv (not a Python 3.11 venv with pip)"; rm -rf "$venv"; }
   say "creating $venv with $python"
   "$python" -m venv "$venv"
 }

@@ -365,3 +365,15 @@ def test_a_real_ros_install_gets_the_stacks_fast_dds_profile(tmp_path):
     assert result.returncode == 0, result.stderr
     profile = f"{tmp_path}/src/pursuit_bringup/config/fastdds.xml"
     assert result.stdout.splitlines() == [f"{profile}|{profile}", "/mine.xml"]
+
+
+def test_the_docker_context_leaves_out_the_venv_and_keeps_what_the_image_copies():
+    ignored = [line.strip() for line in (ROOT / ".dockerignore").read_text().splitlines()
+               if line.strip() and not line.startswith("#")]
+    assert {".venv", "build", "install", "runs"} <= set(ignored)
+    copied = re.findall(r"^COPY\s+(\S+)", (ROOT / "docker" / "Dockerfile").read_text(), re.M)
+    assert copied, "the Dockerfile copies nothing?"
+    for source in copied:
+        top = source.split("/")[0]
+        assert top not in ignored and source not in ignored, f"{source} is in .dockerignore"
+        assert (ROOT / source).exists(), f"the Dockerfile copies {source}, which is missing"
