@@ -228,9 +228,10 @@ def world(n: int, ticks: int, payload: str, variant: str) -> dict:
         _send(state_pub, codec, state)
     time.sleep(0.5)  # the final state reaches everyone
     rclpy.try_shutdown()
-    done = box["tick"]
-    return {"ticks": done, "seconds": round(box["end"] - box["start"], 3),
-            "ticks_per_s": round(done / (box["end"] - box["start"]), 1), "stalled": stalled}
+    done, seconds = box["tick"], box["end"] - box["start"]
+    return {"ticks": done, "seconds": round(seconds, 3),
+            "ticks_per_s": round(done / seconds, 1) if seconds > 0 else 0.0,  # stalled at 0
+            "stalled": stalled}
 
 
 def measure(robots: int, ticks: int, payload: str, variant: str) -> dict:

@@ -139,6 +139,7 @@ def test_invalid_parameter_stops_the_node_with_one_line(args, words):
 @pytest.mark.parametrize("args, words", [
     (["--params-file", "/nonexistent/params.yaml"], "Couldn't parse params file"),
     (["-p"], "Couldn't parse trailing -p flag"),
+    (["--bogus"], "unknown ['--bogus']"),
 ])
 def test_bad_ros_arguments_stop_the_node_with_one_line_of_its_own(args, words):
     result = subprocess.run([str(ROOT / "scripts" / "world.sh"), "--ros-args", *args],
@@ -149,6 +150,31 @@ def test_bad_ros_arguments_stop_the_node_with_one_line_of_its_own(args, words):
     assert "Traceback" not in result.stderr
 
 
+def test_the_group_node_refuses_bad_ros_arguments_in_one_line():
+    result = subprocess.run([str(ROOT / "scripts" / "predator_group.sh"), "--ids", "0:2",
+                             "--ros-args", "-p"], capture_output=True, text=True, timeout=60,
+                            check=False)
+    assert result.returncode == 2, result.stderr
+    assert "predator_group_node: bad ROS arguments: " in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_per_test_domains_differ(own_ros_domain):
+    import os
+
+    assert os.environ["ROS_DOMAIN_ID"] == str(own_ros_domain)
+    global _SEEN_DOMAIN
+    previous, _SEEN_DOMAIN = _SEEN_DOMAIN, own_ros_domain
+    assert previous is None or previous != own_ros_domain
+
+
+def test_per_test_domains_differ_again(own_ros_domain):
+    assert _SEEN_DOMAIN is not None and _SEEN_DOMAIN != own_ros_domain
+
+
+_SEEN_DOMAIN = None
+
+
 def test_a_value_error_past_construction_is_a_bug_not_a_parameter():
     from pursuit_sim.ros_interface import ParameterError, built
 
@@ -157,5 +183,23 @@ def test_a_value_error_past_construction_is_a_bug_not_a_parameter():
 
     with pytest.raises(ParameterError, match="invalid parameter: width"):
         built(bad)
+
+    def own() -> None:
+        raise ParameterError("parameter width must be an integer, got 'wide'")
+
+    with pytest.raises(ParameterError) as info:  # a node's own error, not worded twice
+        built(own)
+    assert str(info.value) == "parameter width must be an integer, got 'wide'"
     with pytest.raises(KeyError):  # anything else passes through untouched
         built(lambda: {}["x"])
+
+
+def test_parameters_are_read_only_after_start(ros_context):
+    """Read once at start-up: a later set is refused rather than silently ignored."""
+    node = world(ros_context)
+    try:
+        for name, value in (("seed", 5), ("action_timeout", 1.0)):
+            result = node.set_parameters([Parameter(name, value=value)])[0]
+            assert not result.successful and "read-only" in result.reason, (name, result)
+    finally:
+        node.destroy_node()

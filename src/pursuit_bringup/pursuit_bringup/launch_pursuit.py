@@ -159,7 +159,7 @@ def run(argv: list[str] | None = None) -> int:
     folder = _run_folder(root, args.out)
     summary_path = folder / "summary.json"
     record = not args.no_record
-    n_robots, per = config.world.n_predators, args.robots_per_process
+    per = args.robots_per_process
     commands = _commands(root, config, folder, folder / "params.yaml", record, per)
     processes = len(commands)
     timeouts = {**group_timeouts(per), "startup": startup_timeout(processes)}
@@ -174,21 +174,17 @@ def run(argv: list[str] | None = None) -> int:
     group = ProcessGroup(folder / "logs", _environment())
     previous = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
     progress = ProgressLine(config, sys.stdout, view=args.view)
-    if progress.another_world():
-        _refuse_beside_another(folder, group, progress, previous, ours=args.out is None)
-    print(f"run_pursuit: {n_robots} robots, {config.world.n_evaders} evaders, "
-          f"{config.world.width}x{config.world.height} {config.world.topology}, strategy "
-          f"{config.coordinator.strategy}, seed {config.seed} -> {folder}", flush=True)
-    if note:
-        print(f"run_pursuit: {note}", flush=True)
-    status = 1
+    status, beside = 1, False
     try:
-        pace = START_PACE if participants > LOCALHOST_REACH else 0.0
-        for name, command in commands:
-            group.start(name, command)
-            time.sleep(pace)
-        world = group.members[-1]
-        status = _watch(group, world, progress, timeout)
+        beside = progress.another_world()
+        if not beside:
+            _announce(config, folder, note)
+            pace = START_PACE if participants > LOCALHOST_REACH else 0.0
+            for name, command in commands:
+                group.start(name, command)
+                time.sleep(pace)
+            world = group.members[-1]
+            status = _watch(group, world, progress, timeout)
     except Interrupted as why:
         print(f"\nrun_pursuit: interrupted ({why}); stopping every process", file=sys.stderr)
         status = 130
@@ -198,9 +194,12 @@ def run(argv: list[str] | None = None) -> int:
         closed = _stop_everything(group, progress)
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-    status = _finish(folder, status, summary_path, group, record=record)
-    if args.out is None:  # runs/latest follows the default run folders only
-        _link_latest(folder)
+    if beside:
+        status = _refuse_beside_another(folder, ours=args.out is None)
+    else:
+        status = _finish(folder, status, summary_path, group, record=record)
+        if args.out is None:  # runs/latest follows the default run folders only
+            _link_latest(folder)
     if not closed:  # leaving now: a deadlocked DDS participant could also hang the exit
         sys.stdout.flush()
         sys.stderr.flush()
@@ -208,13 +207,18 @@ def run(argv: list[str] | None = None) -> int:
     return status
 
 
-def _refuse_beside_another(folder: Path, group: ProcessGroup, progress, previous,
-                           ours: bool) -> NoReturn:
-    """Another pursuit's world is on this domain: start nothing, and take back what this
-    run wrote (its parameters; the default run folder it made)."""
-    for sig, handler in previous.items():
-        signal.signal(sig, handler)
-    _stop_everything(group, progress)
+def _announce(config: RunConfig, folder: Path, note: str) -> None:
+    w = config.world
+    print(f"run_pursuit: {w.n_predators} robots, {w.n_evaders} evaders, {w.width}x{w.height} "
+          f"{w.topology}, strategy {config.coordinator.strategy}, seed {config.seed} -> "
+          f"{folder}", flush=True)
+    if note:
+        print(f"run_pursuit: {note}", flush=True)
+
+
+def _refuse_beside_another(folder: Path, ours: bool) -> int:
+    """Another pursuit's world is on this domain and nothing was started: take back what
+    this run wrote (its parameters; the default run folder it made); exit status 2."""
     for name in ("params.yaml", "config.json"):
         (folder / name).unlink(missing_ok=True)
     for empty in (folder / "logs", folder) if ours else (folder / "logs",):
@@ -223,8 +227,10 @@ def _refuse_beside_another(folder: Path, group: ProcessGroup, progress, previous
         except OSError:
             pass  # not empty, or never made
     domain = os.environ.get("ROS_DOMAIN_ID", "0")
-    _refuse(f"another pursuit's world publishes {PREFIX}/world_state on ROS_DOMAIN_ID="
-            f"{domain}; stop it, or give this run another ROS_DOMAIN_ID")
+    print(f"run_pursuit: another pursuit's world publishes {PREFIX}/world_state on "
+          f"ROS_DOMAIN_ID={domain}; stop it, or give this run another ROS_DOMAIN_ID",
+          file=sys.stderr)
+    return 2
 
 
 def _stop_everything(group: ProcessGroup, progress, seconds: float = TEARDOWN_SECONDS) -> bool:

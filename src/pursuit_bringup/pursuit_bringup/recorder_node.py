@@ -150,7 +150,7 @@ class Recorder(Node):
         for field in fields(RecorderSettings):
             default = "" if field.default is MISSING else field.default
             descriptor = ParameterDescriptor(description=DESCRIPTIONS[field.name],
-                                             dynamic_typing=True)
+                                             dynamic_typing=True, read_only=True)
             values[field.name] = self.declare_parameter(field.name, default, descriptor).value
         return RecorderSettings.from_values(values)
 

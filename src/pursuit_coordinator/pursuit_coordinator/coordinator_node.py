@@ -65,9 +65,11 @@ class CoordinatorNode(Node):
         if self.expected_predators < 1:
             raise ParameterError(f"parameter n_predators must be >= 1, got "
                                  f"{self.expected_predators}")
-        self.input_timeout = declare_value(self, "input_timeout", 2.0, "s")
+        self.input_timeout = declare_value(self, "input_timeout", 2.0,
+                                           "s to wait for the robots' inputs before forming")
         self.history_path = declare_value(self, "history_path", "", "history file")
-        self.exit_on_finish = declare_value(self, "exit_on_finish", True, "")
+        self.exit_on_finish = declare_value(self, "exit_on_finish", True,
+                                            "exit when the world says the episode ended")
         if not self.input_timeout > 0:
             raise ParameterError(f"parameter input_timeout must be > 0, got {self.input_timeout}")
         self.coordinator = Coordinator(self.params, coordinator_rng(self.seed), self._history())

@@ -185,10 +185,15 @@ def spin_group(robots: list, hub=None, period: float = 0.1) -> None:
 def main(argv: list[str] | None = None) -> int:
     from rclpy.utilities import remove_ros_args
 
-    from pursuit_sim.ros_interface import built, run_main
+    from pursuit_sim.ros_interface import built, rcl_reason, run_main
 
     argv = sys.argv if argv is None else argv
-    args = parse_args(remove_ros_args(argv)[1:])
+    try:
+        plain = remove_ros_args(argv)[1:]
+    except RuntimeError as error:  # rcl refuses the ROS arguments
+        print(f"predator_group_node: bad ROS arguments: {rcl_reason(error)}", file=sys.stderr)
+        return 2
+    args = parse_args(plain)
 
     def body(nodes: list) -> None:
         robots, hub = built(lambda: make_nodes(args.ids, args.prefix))

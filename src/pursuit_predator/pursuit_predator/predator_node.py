@@ -97,9 +97,13 @@ class PredatorNode(PredatorFaults, Node):
                                  f"{self.expected_predators}")
         # Longer than the coordinator's (2 s), shorter than the world's (5 s): when a
         # robot is missing, the coordinator gives up first and still relays the rest.
-        self.input_timeout = declare_value(self, "input_timeout", 3.0, "s")
-        self.expect_coordinator = declare_value(self, "expect_coordinator", True, "")
-        self.exit_on_finish = declare_value(self, "exit_on_finish", True, "")
+        self.input_timeout = declare_value(self, "input_timeout", 3.0,
+                                           "s to wait for a tick's inputs before acting")
+        self.expect_coordinator = declare_value(
+            self, "expect_coordinator", True,
+            "wait for teams (false: robots relay sightings themselves)")
+        self.exit_on_finish = declare_value(self, "exit_on_finish", True,
+                                            "exit when the world says the episode ended")
         if not self.input_timeout > 0:
             raise ParameterError(f"parameter input_timeout must be > 0, got {self.input_timeout}")
         self.brain: PredatorBrain | None = None

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import sys
 import threading
 import time
@@ -143,10 +144,10 @@ def declare_dataclass(node, kind: type, skip: tuple[str, ...] = (),
                       overrides: dict[str, Any] | None = None) -> dict[str, Any]:
     """Declare one ROS parameter per field of the frozen dataclass ``kind``.
 
-    Defaults come from the dataclass (the cores own them). Parameters are dynamically
-    typed so ``radius: 3`` in a YAML file is not refused for being an int; the value is
-    coerced to the field's type here, and a value that does not fit raises a
-    ParameterError naming it. Returns the values, ready for ``kind(**values)``.
+    Defaults come from the dataclass (the cores own them); read-only (``declare_value``).
+    Parameters are dynamically typed so ``radius: 3`` in a YAML file is not refused for
+    being an int; the value is coerced to the field's type here, and a value that does
+    not fit raises a ParameterError naming it. Returns the values, ready for ``kind(**values)``.
     """
     overrides = overrides or {}
     values = {}
@@ -154,7 +155,7 @@ def declare_dataclass(node, kind: type, skip: tuple[str, ...] = (),
         if f.name in skip:
             continue
         default = overrides.get(f.name, _default_of(f))
-        descriptor = ParameterDescriptor(dynamic_typing=True,
+        descriptor = ParameterDescriptor(dynamic_typing=True, read_only=True,
                                          description=f"{kind.__name__}.{f.name}")
         declared = default if not isinstance(default, tuple) else list(default)
         if isinstance(declared, list) and not declared:
@@ -165,8 +166,12 @@ def declare_dataclass(node, kind: type, skip: tuple[str, ...] = (),
 
 
 def declare_value(node, name: str, default: Any, description: str = "") -> Any:
-    """Declare one extra parameter (dynamically typed) and coerce it to the default's type."""
-    descriptor = ParameterDescriptor(dynamic_typing=True, description=description)
+    """Declare one extra parameter (dynamically typed) and coerce it to the default's type.
+
+    Every parameter of the stack is read once, when its node starts, so all are read-only:
+    a later ``ros2 param set`` is refused instead of silently changing nothing."""
+    descriptor = ParameterDescriptor(dynamic_typing=True, read_only=True,
+                                     description=description)
     return coerce(name, default, node.declare_parameter(name, default, descriptor).value)
 
 
@@ -200,8 +205,12 @@ def coerce(name: str, default: Any, value: Any) -> Any:
             return tuple(int(v) for v in value)
     else:
         return value
-    kind = type(default).__name__ if not isinstance(default, tuple) else "list of integers"
-    raise ParameterError(f"parameter {name} must be a {kind}, got {value!r}")
+    kind = _KINDS.get(type(default), type(default).__name__)
+    raise ParameterError(f"parameter {name} must be {kind}, got {value!r}")
+
+
+_KINDS = {bool: "true or false", int: "an integer", float: "a number", str: "a string",
+          tuple: "a list of integers"}
 
 
 # -- executors ----------------------------------------------------------------------------
@@ -297,10 +306,12 @@ def teardown(prog: str, status: int, *steps: Callable[[], object],
         timer.cancel()
 
 
-def _rcl_reason(error: Exception) -> str:
+def rcl_reason(error: Exception) -> str:
     """rcl's message without its source locations (", at /path/file.c:123")."""
     text = str(error).removeprefix("failed to initialize rcl: ")
-    return text.split(", at /")[0]
+    if text.startswith("["):  # UnknownROSArgsError: the arguments themselves
+        return f"unknown {text}"
+    return re.split(r", at \S+\.c:\d+", text)[0]
 
 
 def _give_up(prog: str, status: int, seconds: float, exit_now: Callable[[int], object]) -> None:
@@ -331,6 +342,8 @@ def built(make: Callable[[], object]):
     keeps its traceback."""
     try:
         return make()
+    except ParameterError:
+        raise  # a node's own, worded already
     except ValueError as error:
         raise ParameterError(f"invalid parameter: {error}") from None
 
@@ -342,12 +355,11 @@ def run_main(prog: str, body: Callable[[list], None], argv=None) -> int:
     shutdown: 0); then the nodes destroyed and rclpy shut down under ``teardown``."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
-    from rclpy.impl.implementation_singleton import rclpy_implementation
 
     try:
         rclpy.init(args=argv)
-    except rclpy_implementation.RCLError as error:  # --params-file, -p, -r that rcl refuses
-        print(f"{prog}: bad ROS arguments: {_rcl_reason(error)}", file=sys.stderr)
+    except RuntimeError as error:  # rcl refuses a --params-file, -p, -r or unknown flag
+        print(f"{prog}: bad ROS arguments: {rcl_reason(error)}", file=sys.stderr)
         return 2
     nodes: list = []
     status = 1  # an unexpected error: its traceback follows the teardown

@@ -62,13 +62,14 @@ class WorldNode(WorldFaults, Node):
         self.startup_timeout = self._positive("startup_timeout", 60.0)
         self.start_grace = declare_value(self, "start_grace", 0.5, "s after discovery")
         self.offline_after = declare_value(self, "offline_after", 3, "missed ticks")
-        self.expect_coordinator = declare_value(self, "expect_coordinator", True, "")
+        self.expect_coordinator = declare_value(self, "expect_coordinator", True,
+                                                "wait for the coordinator's teams each tick")
         self.wait_for_recorder = declare_value(self, "wait_for_recorder", False,
                                                "start only once the recorder listens")
         self.summary_path = declare_value(self, "summary_path", "", "summary.json path")
         self.run_config = self._run_config(declare_value(self, "run_config", "", "JSON"))
         self.tick_period = declare_value(self, "tick_period", 0.0, "min s per tick")
-        self.frame_id = declare_value(self, "frame_id", "map", "")
+        self.frame_id = declare_value(self, "frame_id", "map", "frame of the map, states, markers")
         self.markers_hz = declare_value(self, "markers_hz", 10.0, "RViz markers per second")
         self._markers_time = -1e9
         # Robots grouped into processes (predator_group_node) read the world state through
