@@ -28,8 +28,7 @@ from pursuit_msgs.msg import (
 from rclpy.node import Node
 from std_msgs.msg import Header
 
-from pursuit_sim.capture_probability import CaptureWeights
-from pursuit_sim.grid import TOPOLOGIES, Grid
+from pursuit_sim.grid import Grid
 from pursuit_sim.protocol import Deadline, TickInbox
 from pursuit_sim.ros_interface import (
     MAP_QOS,
@@ -37,10 +36,6 @@ from pursuit_sim.ros_interface import (
     WATCHED_QOS,
     DropLog,
     ParameterError,
-    Topics,
-    declare_dataclass,
-    declare_executor,
-    declare_value,
     finished_and_exiting,
     from_cell,
     run_node,
@@ -63,10 +58,9 @@ from pursuit_sim.validation import (
 
 from .brain import PredatorBrain
 from .memory import Sighting as CoreSighting
-from .params import PredatorParams
 from .qlearning.loader import build_motion
-from .ros_motion_parameters import declare_motion
 from .ros_predator_faults import PredatorFaults
+from .ros_robot_parameters import declare_robot
 
 COORDINATOR = 0
 
@@ -76,36 +70,14 @@ class PredatorNode(PredatorFaults, Node):
 
     def __init__(self, **kwargs):
         super().__init__("predator", **kwargs)
-        self.predator_id = declare_value(self, "id", -1, "this robot's id, 0..n-1")
-        if self.predator_id < 0:
-            raise ParameterError("parameter id is required: an integer >= 0")
-        self.params = PredatorParams(**declare_dataclass(self, PredatorParams)).validate()
-        self.weights = CaptureWeights(*(declare_value(self, k, v, "capture weight") for k, v in
-                                        (("l1", 0.4), ("l2", 0.2), ("l3", 0.2), ("l4", 0.2))))
-        motion = declare_motion(self)
-        self.motion, self.policy, self.learn_online = (motion.motion, motion.policy,
-                                                       motion.learn_online)
-        self.topics = Topics(declare_value(self, "prefix", "/pursuit", "topic prefix"))
-        self.executor_kind = declare_executor(self)
-        self.topology = declare_value(self, "topology", "torus", "torus | bounded (the world's)")
-        if self.topology not in TOPOLOGIES:
-            raise ParameterError(f"parameter topology must be one of {', '.join(TOPOLOGIES)}, "
-                                 f"got {self.topology!r}")
-        self.expected_predators = declare_value(self, "n_predators", 10, "robots in the run")
-        if self.expected_predators < 1:
-            raise ParameterError(f"parameter n_predators must be >= 1, got "
-                                 f"{self.expected_predators}")
-        # Longer than the coordinator's (2 s), shorter than the world's (5 s): when a
-        # robot is missing, the coordinator gives up first and still relays the rest.
-        self.input_timeout = declare_value(self, "input_timeout", 3.0,
-                                           "s to wait for a tick's inputs before acting")
-        self.expect_coordinator = declare_value(
-            self, "expect_coordinator", True,
-            "wait for teams (false: robots relay sightings themselves)")
-        self.exit_on_finish = declare_value(self, "exit_on_finish", True,
-                                            "exit when the world says the episode ended")
-        if not self.input_timeout > 0:
-            raise ParameterError(f"parameter input_timeout must be > 0, got {self.input_timeout}")
+        p = declare_robot(self)
+        self.predator_id, self.params, self.weights, self.topics = (
+            p.predator_id, p.params, p.weights, p.topics)
+        self.motion, self.policy, self.learn_online = (p.motion.motion, p.motion.policy,
+                                                       p.motion.learn_online)
+        self.executor_kind, self.topology = p.executor_kind, p.topology
+        self.expected_predators, self.input_timeout = p.expected_predators, p.input_timeout
+        self.expect_coordinator, self.exit_on_finish = p.expect_coordinator, p.exit_on_finish
         self.brain: PredatorBrain | None = None
         self.n_predators = 0
         self.n_evaders = 0
