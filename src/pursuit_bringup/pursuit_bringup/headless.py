@@ -20,8 +20,8 @@ from .options import parse_run_args
 def _extra_options(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     parser.add_argument("--out", default=None,
-                        help="folder for summary.json, episode.json, episode.png (default: "
-                             "none, the summary is printed only)")
+                        help="folder for summary.json, episode.json, episode.png, new or "
+                             "without them (default: none, the summary is printed only)")
 
 
 def _progress(stream):
@@ -37,11 +37,28 @@ def _progress(stream):
     return show
 
 
+OUTPUTS = ("summary.json", "episode.json", "episode.png")
+
+
+def _bad_out(out: str | None) -> str | None:
+    """Why ``--out`` is refused, if it is: a file, or a folder holding an earlier run's
+    outputs (a run never overwrites one)."""
+    if not out:
+        return None
+    folder = Path(out)
+    if folder.exists() and not folder.is_dir():
+        return f"{out} exists and is not a directory"
+    held = [name for name in OUTPUTS if (folder / name).exists()]
+    if held:
+        return f"{out} already holds {', '.join(held)} (a run never overwrites one)"
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     args, config = parse_run_args("experiment.sh run", argv, _extra_options)
-    if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
-        print(f"experiment.sh run: --out: {args.out} exists and is not a directory",
-              file=sys.stderr)
+    refused = _bad_out(args.out)
+    if refused:
+        print(f"experiment.sh run: --out: {refused}", file=sys.stderr)
         return 2
     episode = HeadlessEpisode(config)
     summary = episode.run(_progress(sys.stderr))
@@ -57,10 +74,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
+        written = f"; {', '.join(OUTPUTS)} in {args.out}" if args.out else ""
         print(f"{summary['ticks']} ticks, {summary['n_captures']} captures, capture_time "
               f"{summary['capture_time']}, censored {summary['censored']}, total reward "
               f"{summary['total_reward']:g}, pursuit benefit {summary['pursuit_benefit']:.4f}, "
-              f"trajectory {summary['trajectory_sha256'][:16]}")
+              f"trajectory {summary['trajectory_sha256'][:16]}{written}")
     return 0
 
 

@@ -128,13 +128,34 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("replay.sh: nothing to do: give --gif FILE, --png FILE or --summary",
               file=sys.stderr)
         return 2
+    refused = _bad_outputs(args)
+    if refused:
+        print(f"replay.sh: {refused}", file=sys.stderr)
+        return 2
     try:
         log, summary = _load(args)
         _write(args, log, summary)
     except (ReplayError, BagError, ValueError, OSError) as error:
         print(f"replay.sh: {' '.join(str(error).split())}", file=sys.stderr)
         return 1
+    except (AttributeError, KeyError, IndexError, TypeError) as error:
+        # A bag whose messages lack what a pursuit's have (another schema, an older
+        # stack): said in one line, not a traceback.
+        print(f"replay.sh: {args.run}: not a pursuit of this stack's messages "
+              f"({type(error).__name__}: {error})", file=sys.stderr)
+        return 1
     return 0
+
+
+def _bad_outputs(args: argparse.Namespace) -> str | None:
+    """Refused before any work: an output named for another format (so the GIF and the
+    PNG never share a path either), or a folder."""
+    for option, path, suffix in (("--gif", args.gif, ".gif"), ("--png", args.png, ".png")):
+        if path and Path(path).suffix.lower() != suffix:
+            return f"{option}: {path}: the file name must end in {suffix}"
+        if path and Path(path).is_dir():
+            return f"{option}: {path} is a folder; give a file name"
+    return None
 
 
 if __name__ == "__main__":

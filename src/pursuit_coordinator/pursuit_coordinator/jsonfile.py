@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
+
+from pursuit_sim.atomic_file import write_text_atomic
 
 
 class JsonFileError(ValueError):
@@ -25,27 +26,11 @@ def one_line(text: object) -> str:
 
 
 def write_json_atomic(path: Path, document: object) -> None:
-    """Write to a temporary file in the same directory, fsync, then os.replace.
-
-    A reader sees the old file or the new one, never half of one; a crash leaves at
-    most a stray ".<name>.*.tmp" beside it.
+    """``pursuit_sim.atomic_file.write_text_atomic``: a reader sees the old file or the
+    new one, never half of one; a crash leaves at most a stray ".<name>.*.tmp" beside it.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    text = json.dumps(document, indent=1, sort_keys=True, allow_nan=False) + "\n"
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp_name, path)
-    except BaseException:
-        try:
-            os.unlink(tmp_name)
-        except FileNotFoundError:
-            pass
-        raise
+    write_text_atomic(path, json.dumps(document, indent=1, sort_keys=True,
+                                       allow_nan=False) + "\n")
 
 
 def read_json(path: Path) -> object:

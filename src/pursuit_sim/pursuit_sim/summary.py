@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
+from .atomic_file import write_text_atomic
 from .metrics import EpisodeMetrics
 
 SCHEMA = "pursuit-summary/1"
@@ -81,12 +81,5 @@ def comparable(summary: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def write_summary(summary: Mapping[str, Any], path: str | os.PathLike) -> Path:
-    """Write atomically (temp file + rename), so a reader never sees half a file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", dir=path.parent)
-    with os.fdopen(fd, "w", encoding="utf-8") as out:
-        json.dump(summary, out, indent=2, sort_keys=False)
-        out.write("\n")
-    os.replace(tmp, path)
-    return path
+    """Write atomically (``write_text_atomic``), so a reader never sees half a file."""
+    return write_text_atomic(path, json.dumps(summary, indent=2, sort_keys=False) + "\n")

@@ -167,6 +167,33 @@ def test_missing_foreign_and_bad_input_are_one_line(tmp_path, capsys):
     assert "--stride" in one_line_error(capsys.readouterr().err)
 
 
+def test_outputs_named_for_another_format_or_one_file_are_refused_first(tmp_path, capsys):
+    (tmp_path / "ep.json").write_text("{}")  # never read: the outputs are refused before
+    for args, words in ((["--png", tmp_path / "x.jpg"], "must end in .png"),
+                        (["--gif", tmp_path], "must end in .gif"),
+                        (["--gif", tmp_path / "a.gif", "--png", tmp_path / "a.gif"],
+                         "must end in .png")):  # one path for both: the PNG's is refused
+        status, _, err = run_main([tmp_path / "ep.json", *args], capsys)
+        assert status == 2 and words in one_line_error(err)
+    (tmp_path / "d.png").mkdir()
+    status, _, err = run_main([tmp_path / "ep.json", "--png", tmp_path / "d.png"], capsys)
+    assert status == 2 and "is a folder" in one_line_error(err)
+
+
+def test_a_bag_of_other_messages_is_one_line(episode, tmp_path, capsys, monkeypatch):
+    from pursuit_bringup import bag_episode
+
+    def stale(*_args, **_kwargs):  # as reading a bag of an older WorldState does
+        raise AttributeError("'WorldState' object has no attribute 'evaders'")
+
+    monkeypatch.setattr(bag_episode, "episode_log_from_bag", stale)
+    bag = tmp_path / "bag"
+    (bag).mkdir()
+    (bag / "metadata.yaml").write_text("rosbag2_bagfile_information: {}\n")
+    status, _, err = run_main([bag, "--png", tmp_path / "x.png"], capsys)
+    assert status == 1 and "not a pursuit of this stack's messages" in one_line_error(err)
+
+
 def blocked_move(episode: HeadlessEpisode) -> tuple[int, int, int]:
     """(tick, robot, action): a robot beside an obstacle, and the move into it."""
     w, h = CONFIG.world.width, CONFIG.world.height

@@ -39,3 +39,12 @@ def test_an_out_that_is_a_file_is_refused(tmp_path, capsys):
     path.write_text("")
     assert headless.main(["--out", str(path)]) == 2
     assert "--out: " in capsys.readouterr().err
+
+
+def test_an_out_holding_an_earlier_run_is_refused_before_the_run(tmp_path, capsys):
+    (tmp_path / "summary.json").write_text('{"mine": true}\n')
+    (tmp_path / "notes.txt").write_text("kept\n")
+    assert headless.main(["--out", str(tmp_path)]) == 2
+    assert "already holds summary.json (a run never overwrites one)" in \
+        capsys.readouterr().err
+    assert (tmp_path / "summary.json").read_text() == '{"mine": true}\n'

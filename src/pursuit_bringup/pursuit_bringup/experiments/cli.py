@@ -137,8 +137,9 @@ def run(command: str, settings: Settings, out: Path, n_jobs: int, argv: list[str
               "a_label": a_label(settings), **asdict(timing)}
     (out / f"timing-{command}.json").write_text(json.dumps(record, indent=2) + "\n")
     render(out)
+    resumed = f", {timing.resumed} of them from the journal" if timing.resumed else ""
     print(f"{out}: {', '.join(experiments)}; {timing.episodes} rows, "
-          f"{timing.unique_episodes} episodes in {timing.wall_seconds:.0f} s with "
+          f"{timing.unique_episodes} episodes{resumed} in {timing.wall_seconds:.0f} s with "
           f"{n_jobs} processes; report {out / 'report.md'}")
     return 0
 

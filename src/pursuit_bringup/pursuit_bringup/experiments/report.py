@@ -190,9 +190,11 @@ def header(info: RunInfo) -> list[str]:
         out += ["The runs that made these files (wall times on a 2-core machine; "
                 "other work may have shared it):", ""]
     for run in info.runs:
+        resumed = run.get("resumed", 0)
+        taken = f", {resumed} of them taken from the journal" if resumed else ""
         out.append(f"- `{run['command']}`: {run['episodes']} rows, "
                    f"{run['unique_episodes']} episodes run (an arm two experiments share "
-                   f"runs once), {run['jobs']} processes, wall time "
+                   f"runs once){taken}, {run['jobs']} processes, wall time "
                    f"{run['wall_seconds']:.0f} s ({run['episode_seconds']:.0f} s inside "
                    "episodes)")
         out += [f"  - {k}: {v}" for k, v in run["settings"].items()]
