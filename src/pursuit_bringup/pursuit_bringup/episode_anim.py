@@ -13,6 +13,7 @@ palette as it is grabbed, because PillowWriter keeps every frame in memory until
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -146,8 +147,10 @@ def _legend(ax, log: EpisodeLog) -> None:
 
 
 def animate_episode(log: EpisodeLog, path: str | os.PathLike, stride: int = 1,
-                    fps: float = 8.0, dpi: int = 72) -> int:
-    """Write the GIF at ``path``; return the number of frames written."""
+                    fps: float = 8.0, dpi: int = 72,
+                    progress: Callable[[int], object] | None = None) -> int:
+    """Write the GIF at ``path``; return the number of frames written. ``progress(1)``
+    after each frame drawn (a long episode takes a while: tens of ms a frame here)."""
     frames = frame_indices(len(log.predator_cells), stride)
     if not fps > 0:
         raise ValueError(f"fps must be > 0, got {fps}")
@@ -177,6 +180,8 @@ def animate_episode(log: EpisodeLog, path: str | os.PathLike, stride: int = 1,
             canvas.restore_region(background)
             scene.draw(k)
             writer.grab_canvas(canvas)
+            if progress is not None:
+                progress(1)
     return len(frames)
 
 

@@ -108,9 +108,16 @@ def _load(args: argparse.Namespace) -> tuple[EpisodeLog, dict[str, Any] | None]:
 # -- output --------------------------------------------------------------------------------
 def _write(args: argparse.Namespace, log: EpisodeLog, summary: dict[str, Any] | None) -> None:
     if args.gif:
-        from .episode_anim import animate_episode
+        from tqdm import tqdm
 
-        frames = animate_episode(log, args.gif, stride=args.stride, fps=args.fps)
+        from .episode_anim import animate_episode, frame_indices
+
+        total = len(frame_indices(len(log.predator_cells), args.stride))
+        # On a terminal the bar redraws in place; into a log file, a line every 30 s.
+        with tqdm(total=total, desc="replay: gif", unit="frame", file=sys.stderr,
+                  mininterval=0.1 if sys.stderr.isatty() else 30, leave=False) as bar:
+            frames = animate_episode(log, args.gif, stride=args.stride, fps=args.fps,
+                                     progress=bar.update)
         print(f"replay: {args.gif}: {frames} frames", file=sys.stderr)
     if args.png:
         from .episode_plot import plot_episode

@@ -115,6 +115,14 @@ def test_stride_draws_every_nth_tick_and_the_last(episode, tmp_path, capsys):
         frame_indices(3, 0)
 
 
+def test_a_gif_reports_progress_frame_by_frame(episode, tmp_path):
+    from pursuit_bringup.episode_anim import animate_episode
+
+    calls: list[int] = []
+    frames = animate_episode(episode.log, tmp_path / "p.gif", stride=3, progress=calls.append)
+    assert calls == [1] * frames and frames == gif_frame_count(tmp_path / "p.gif")
+
+
 def test_headless_episode_log_gets_the_same_renderer(episode, tmp_path, capsys):
     out = tmp_path / "headless"
     out.mkdir()
