@@ -11,11 +11,11 @@ import argparse
 import sys
 from collections.abc import Sequence
 from dataclasses import replace
-from typing import NoReturn
 
 from pursuit_coordinator.params import STRATEGIES
 from pursuit_predator.qlearning.loader import load_motion_policy
 from pursuit_predator.qlearning.policy import PolicyError
+from pursuit_sim.cli import OneLineParser  # noqa: F401  (the runners' parsers import it here)
 from pursuit_sim.config import EVADER_POLICIES, MAX_OBSTACLE_RATIO, WorldConfig
 from pursuit_sim.grid import TOPOLOGIES
 
@@ -31,13 +31,6 @@ OPTION_OF_FIELD = {
     "motion": "--motion", "max_ticks": "--ticks", "seed": "--seed",
     "policy_file": "--policy", "learn_online": "--learn-online",
 }
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """argparse, but an error is one line on stderr and exit status 2."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(2, f"{self.prog}: {message}\n")
 
 
 def _ratio(text: str) -> float:

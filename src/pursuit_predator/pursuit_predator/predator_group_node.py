@@ -24,6 +24,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from pursuit_sim.cli import OneLineParser
+
 NODE_NAME = "predator"
 
 
@@ -43,15 +45,8 @@ def parse_ids(text: str) -> list[int]:
     return ids
 
 
-class _OneLineParser(argparse.ArgumentParser):
-    """A bad argument is one line on stderr and exit status 2, as the other commands."""
-
-    def error(self, message: str):
-        self.exit(2, f"{self.prog}: {message}\n")
-
-
 def parse_args(argv: list[str]) -> argparse.Namespace:
-    parser = _OneLineParser(prog="predator_group_node", description=__doc__.split(
+    parser = OneLineParser(prog="predator_group_node", description=__doc__.split(
         "\n\n")[0])
     parser.add_argument("--ids", type=parse_ids, required=True,
                         help="robot ids: A:B (A to B-1) or a comma list")
@@ -185,14 +180,13 @@ def spin_group(robots: list, hub=None, period: float = 0.1) -> None:
 def main(argv: list[str] | None = None) -> int:
     from rclpy.utilities import remove_ros_args
 
-    from pursuit_sim.ros_interface import built, rcl_reason, run_main
+    from pursuit_sim.ros_interface import bad_ros_arguments, built, run_main
 
     argv = sys.argv if argv is None else argv
     try:
         plain = remove_ros_args(argv)[1:]
     except RuntimeError as error:  # rcl refuses the ROS arguments
-        print(f"predator_group_node: bad ROS arguments: {rcl_reason(error)}", file=sys.stderr)
-        return 2
+        return bad_ros_arguments("predator_group_node", error)
     args = parse_args(plain)
 
     def body(nodes: list) -> None:

@@ -306,6 +306,12 @@ def teardown(prog: str, status: int, *steps: Callable[[], object],
         timer.cancel()
 
 
+def bad_ros_arguments(prog: str, error: Exception) -> int:
+    """rcl's refusal of a process's ROS arguments as one line; exit status 2."""
+    print(f"{prog}: bad ROS arguments: {rcl_reason(error)}", file=sys.stderr)
+    return 2
+
+
 def rcl_reason(error: Exception) -> str:
     """rcl's message without its source locations (", at /path/file.c:123")."""
     text = str(error).removeprefix("failed to initialize rcl: ")
@@ -359,8 +365,7 @@ def run_main(prog: str, body: Callable[[list], None], argv=None) -> int:
     try:
         rclpy.init(args=argv)
     except RuntimeError as error:  # rcl refuses a --params-file, -p, -r or unknown flag
-        print(f"{prog}: bad ROS arguments: {rcl_reason(error)}", file=sys.stderr)
-        return 2
+        return bad_ros_arguments(prog, error)
     nodes: list = []
     status = 1  # an unexpected error: its traceback follows the teardown
     try:

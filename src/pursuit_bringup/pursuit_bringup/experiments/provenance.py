@@ -1,5 +1,6 @@
-"""What besides its config decides an episode: the code of the cores and, for a
-Q-learning motion, the bytes of its policy file. The journal keeps each episode with
+"""What besides its config decides an episode: the Python sources it runs through (the
+four packages but the experiments' own code) and, for a Q-learning motion, the bytes of
+its policy file. The journal keeps each episode with
 it, so a resumed run never mixes in episodes of other code or another policy."""
 
 from __future__ import annotations
