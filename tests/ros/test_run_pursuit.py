@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 import pytest
+import rclpy
 
 from pursuit_bringup.bag_io import read_bag
 from pursuit_bringup.episode import run_headless
@@ -105,27 +106,53 @@ def test_a_graph_past_localhost_reach_discovers_every_robot(tmp_path):
     assert comparable(summary) == comparable(run_headless(config))
 
 
-def test_a_second_pursuit_on_the_same_domain_is_refused(tmp_path):
-    """Its robots would answer the running world's ticks: run_pursuit starts nothing."""
-    import rclpy
-    from pursuit_msgs.msg import WorldState
-    from rclpy.context import Context
+def test_the_probe_sees_another_world_and_only_then(ros_context):
+    """The launcher's look for another pursuit: true once a world_state writer is on the
+    domain (it returns as soon as it sees one), false on an empty domain."""
+    import io
 
+    from pursuit_msgs.msg import WorldState
+
+    from pursuit_bringup.ros_progress import ProgressLine
+    from pursuit_bringup.run_config import RunConfig
     from pursuit_sim.ros_interface import PROTOCOL_QOS
 
-    context = Context()
-    rclpy.init(context=context)
+    progress = ProgressLine(RunConfig(), io.StringIO())
     try:
-        node = rclpy.create_node("other_world", context=context, namespace="/pursuit")
+        assert not progress.another_world(seconds=0.5)
+        node = rclpy.create_node("other_world", context=ros_context, namespace="/pursuit")
         node.create_publisher(WorldState, "/pursuit/world_state", PROTOCOL_QOS)
-        out = tmp_path / "run"
-        result = subprocess.run([str(ROOT / "scripts" / "run_pursuit.sh"), *SMALL, "--out",
-                                 str(out)], capture_output=True, text=True, timeout=120,
-                                check=False)
-        node.destroy_node()
+        try:
+            assert progress.another_world(seconds=30.0)
+        finally:
+            node.destroy_node()
     finally:
-        context.try_shutdown()
-    assert result.returncode == 2, result.stdout + result.stderr
-    assert "another pursuit's world publishes /pursuit/world_state" in result.stderr
+        progress.close()
+
+
+class _BesideAnotherWorld:
+    """A progress line whose probe found another world (no DDS)."""
+
+    def __init__(self, *_args, **_kwargs) -> None:
+        self.closed = False
+
+    def another_world(self, seconds: float = 0.0) -> bool:
+        return True
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def test_beside_another_world_nothing_starts_and_nothing_is_kept(tmp_path, monkeypatch,
+                                                                 capsys):
+    from pursuit_bringup import launch_pursuit
+
+    monkeypatch.setattr(launch_pursuit, "ProgressLine", _BesideAnotherWorld)
+    started = []
+    monkeypatch.setattr(launch_pursuit.ProcessGroup, "start",
+                        lambda group, name, command: started.append(name))
+    out = tmp_path / "run"
+    assert launch_pursuit.run([*SMALL, "--out", str(out)]) == 2
+    assert started == []
+    assert "another pursuit's world publishes /pursuit/world_state" in capsys.readouterr().err
     assert not (out / "logs").exists() and not (out / "params.yaml").exists()
-    assert leftovers(str(tmp_path)) == []

@@ -56,7 +56,7 @@ class ProgressLine:
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
 
-    def another_world(self, seconds: float = 1.0) -> bool:
+    def another_world(self, seconds: float = 2.0) -> bool:
         """True when a world already publishes this prefix's world_state on our domain
         (another pursuit, or one left running), looked for over ``seconds`` of
         discovery: its robots would answer ours, tick by tick."""
