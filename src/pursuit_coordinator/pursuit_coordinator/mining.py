@@ -101,20 +101,14 @@ def mine_rules(
     Sorted by confidence desc, support desc, then text, so that equal inputs give
     equal outputs whatever order mlxtend returns.
     """
-    if algorithm not in _MINERS:
-        raise ValueError(f"unknown mining algorithm {algorithm!r}; use apriori or fpgrowth")
-    if not transactions:
+    itemsets = frequent_itemsets(transactions, min_support, algorithm, columns)
+    if itemsets is None:
         return []
-    frame = one_hot(transactions, columns)
-    min_support = min(1.0, max(min_support - _SLACK, _SLACK))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", (DeprecationWarning, RuntimeWarning))
-        itemsets = _MINERS[algorithm](frame, min_support=min_support, use_colnames=True)
-        if itemsets.empty or int(itemsets["itemsets"].map(len).max()) < 2:
-            return []
         found = association_rules(
             itemsets,
-            num_itemsets=len(frame),
+            num_itemsets=len(transactions),
             metric="confidence",
             min_threshold=max(0.0, min_confidence - _SLACK),
             return_metrics=["support", "confidence"],
@@ -127,6 +121,51 @@ def mine_rules(
         )
         if relevant is None or relevant(a, c)
     ]
+    return sort_rules(rules)
+
+
+def frequent_itemsets(transactions: Sequence[frozenset[str]], min_support: float,
+                      algorithm: str = "apriori",
+                      columns: Sequence[str] = ITEMS) -> pd.DataFrame | None:
+    """mlxtend's frequent itemsets (support >= min_support), or None when no itemset
+    of two items or more is frequent (then no rule can exist)."""
+    if algorithm not in _MINERS:
+        raise ValueError(f"unknown mining algorithm {algorithm!r}; use apriori or fpgrowth")
+    if not transactions:
+        return None
+    frame = one_hot(transactions, columns)
+    min_support = min(1.0, max(min_support - _SLACK, _SLACK))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", (DeprecationWarning, RuntimeWarning))
+        itemsets = _MINERS[algorithm](frame, min_support=min_support, use_colnames=True)
+    if itemsets.empty or int(itemsets["itemsets"].map(len).max()) < 2:
+        return None
+    return itemsets
+
+
+def former_to_back_rules(itemsets: pd.DataFrame, n_transactions: int, min_confidence: float,
+                         relevant: Callable[[frozenset, frozenset], bool]) -> list[Rule]:
+    """The rules of the paper's shape, antecedent k1/k2/k5 items => consequent k3/k4 items,
+    from mlxtend's frequent itemsets over ``columns_for_teams("former")``.
+
+    Every rule team building reads under scope "former" has that shape, and an itemset
+    of those columns splits into it one way only (its former items => its back items).
+    mlxtend's association_rules tries every split of every itemset (2^k - 2 of them) and
+    team building kept about one in seven; this takes the one split. Confidence is
+    computed as association_rules computes it, sAC * n / (sA * n), so the figures are
+    the same to the last bit (tests hold the two equal).
+    """
+    support = dict(zip(itemsets["itemsets"], itemsets["support"], strict=True))
+    n = float(n_transactions)
+    threshold = max(0.0, min_confidence - _SLACK)
+    rules = []
+    for itemset, s_ac in support.items():
+        antecedent, consequent = itemset & FORMER_ITEMS, itemset & BACK_ITEMS
+        if not antecedent or not consequent or not relevant(antecedent, consequent):
+            continue
+        confidence = (s_ac * n) / (support[antecedent] * n)
+        if confidence >= threshold:
+            rules.append(Rule(antecedent, consequent, float(s_ac), float(confidence)))
     return sort_rules(rules)
 
 
@@ -145,10 +184,23 @@ def mine_team_rules(transactions: Sequence[frozenset[str]], min_support: float,
     if rules is None:
         if len(_TEAM_RULES) >= TEAM_RULES_KEPT:
             _TEAM_RULES.clear()
-        rules = _TEAM_RULES[key] = tuple(mine_rules(
-            transactions, min_support, min_confidence, algorithm, relevant_to_teams(scope),
-            columns_for_teams(scope)))
+        rules = _TEAM_RULES[key] = tuple(_mine_for_teams(
+            transactions, min_support, min_confidence, algorithm, scope))
     return list(rules)
+
+
+def _mine_for_teams(transactions: Sequence[frozenset[str]], min_support: float,
+                    min_confidence: float, algorithm: str, scope: str) -> list[Rule]:
+    """Scope "former" derives only the rules of the paper's shape from the itemsets;
+    scope "any" reads rules of every shape, so it takes association_rules' all."""
+    relevant = relevant_to_teams(scope)
+    if scope == "any":
+        return mine_rules(transactions, min_support, min_confidence, algorithm, relevant,
+                          columns_for_teams(scope))
+    itemsets = frequent_itemsets(transactions, min_support, algorithm, columns_for_teams(scope))
+    if itemsets is None:
+        return []
+    return former_to_back_rules(itemsets, len(transactions), min_confidence, relevant)
 
 
 def forget_team_rules() -> None:

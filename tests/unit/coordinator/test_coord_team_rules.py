@@ -42,3 +42,23 @@ def test_remembered_minings_equal_fresh_ones(scope, monkeypatch):
         assert [r.confidence.hex() for r in got] == [r.confidence.hex() for r in want]
         got.clear()  # a caller's list is its own
         assert mine_team_rules(transactions, sup, conf, "apriori", scope) == want
+
+
+@pytest.mark.parametrize("algorithm", ["apriori", "fpgrowth"])
+def test_paper_shaped_rules_equal_association_rules_to_the_last_bit(algorithm, monkeypatch):
+    """Scope "former" takes each itemset's one former => back split instead of mlxtend's
+    association_rules; the rules and their floats must be the same."""
+    monkeypatch.setattr(mining, "_TEAM_RULES", {})
+    rng = np.random.default_rng(7)
+    compared = 0
+    for _ in range(60):
+        transactions = _transactions(rng)
+        sup = float(rng.choice([1 / len(transactions), 0.05, 0.2, 0.5]))
+        conf = float(rng.choice([0.3, 0.5, 2 / 3, 0.9]))
+        got = mine_team_rules(transactions, sup, conf, algorithm, "former")
+        want = mine_rules(transactions, sup, conf, algorithm, relevant_to_teams("former"),
+                          columns_for_teams("former"))
+        assert [(r, r.support.hex(), r.confidence.hex()) for r in got] == \
+            [(r, r.support.hex(), r.confidence.hex()) for r in want]
+        compared += len(want)
+    assert compared > 100  # the inputs do make rules
