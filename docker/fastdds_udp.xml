@@ -10,6 +10,10 @@
   container are not those of another: discovery (over UDP) succeeds, the topics show up,
   and no sample is delivered. With the builtin transports off and one UDPv4 transport,
   every sample goes over UDP, within a host and across hosts alike.
+  maxInitialPeersRange 32 (Fast DDS's default is 4): ROS_STATIC_PEERS names hosts, not
+  ports, and Fast DDS announces itself only to the first maxInitialPeersRange
+  participants of each; without multicast a host's fifth container was never found
+  (src/pursuit_bringup/config/fastdds.xml says what was measured).
 
   The writer profiles are those of src/pursuit_bringup/config/fastdds.xml (a 100 ms
   heartbeat, but for ROS's own bookkeeping topics: why is said there);
@@ -21,6 +25,7 @@
       <transport_descriptor>
         <transport_id>pursuit_udpv4</transport_id>
         <type>UDPv4</type>
+        <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="pursuit_udp_participant" is_default_profile="true">

@@ -198,6 +198,26 @@ def test_container_profile_is_udp_only_and_keeps_the_heartbeat():
     assert {"ros_discovery_info", "/parameter_events", "/rosout"} <= named
 
 
+@pytest.mark.parametrize("path", ["src/pursuit_bringup/config/fastdds.xml",
+                                  "docker/fastdds_udp.xml"])
+def test_static_peers_reach_32_processes_a_host(path):
+    """ROS_STATIC_PEERS lists hosts; Fast DDS announces itself to the first
+    maxInitialPeersRange participants of each (4 by default): tests/ros/test_multihost.py
+    shows a fifth process missed without multicast."""
+    profiles = _profiles(ROOT / path)
+    participant = profiles.find(".//participant[@is_default_profile='true']")
+    assert participant.findtext("rtps/useBuiltinTransports").strip() == "false"
+    descriptors = {d.findtext("transport_id").strip(): d
+                   for d in profiles.iter("transport_descriptor")}
+    used = [descriptors[t.text.strip()]
+            for t in participant.findall("rtps/userTransports/transport_id")]
+    udp = [d for d in used if d.findtext("type").strip() == "UDPv4"]
+    assert len(udp) == 1 and int(udp[0].findtext("maxInitialPeersRange")) == 32
+    assert udp[0].find("interfaceWhiteList") is None  # every interface, as the builtin one
+    if "docker" not in path:  # the native profile keeps Fast DDS's shared memory too
+        assert sorted(d.findtext("type").strip() for d in used) == ["SHM", "UDPv4"]
+
+
 def test_profile_for_large_graphs_keeps_discovery_on_localhost_with_more_indices():
     many = _profiles(ROOT / "src" / "pursuit_bringup" / "config" / "fastdds_localhost_many.xml")
     native = _profiles(ROOT / "src" / "pursuit_bringup" / "config" / "fastdds.xml")

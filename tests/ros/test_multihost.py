@@ -2,12 +2,14 @@
 
 Host ``w`` runs the world and the coordinator, hosts ``a`` and ``b`` two robots each;
 each host is a network namespace with one veth link to a bridge (in a namespace of its
-own, so nothing touches the machine's network). DDS runs over UDP only
-(FASTDDS_BUILTIN_TRANSPORTS=UDPv4: the namespaces share /dev/shm, so shared memory would
+own, so nothing touches the machine's network). DDS runs over UDP only (the containers'
+profile, docker/fastdds_udp.xml: the namespaces share /dev/shm, so shared memory would
 bypass the network), discovers over the subnet (ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET,
 ROS_STATIC_PEERS). The run's trajectory equals the headless run's; then host b's link is
-cut mid-run and the run goes on with the robots of host a. Where network namespaces are
-not permitted the tests skip with the reason. Namespaces are removed even on failure.
+cut mid-run and the run goes on with the robots of host a. Last, with multicast dropped,
+six processes on each of two hosts find each other through ROS_STATIC_PEERS with either
+of the stack's profiles (and do not with Fast DDS's defaults). Where network namespaces
+are not permitted the tests skip with the reason. Namespaces are removed even on failure.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import json
 import os
 import shutil
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -95,10 +98,19 @@ def network():
         remove_network()
 
 
+UDP_PROFILE = ROOT / "docker" / "fastdds_udp.xml"
+
+
 def environment() -> dict[str, str]:
+    """SUBNET discovery with static peers, over UDP only: the namespaces share /dev/shm,
+    so shared memory would bypass the links. The stack's own profile (config/fastdds.xml)
+    keeps Fast DDS's shared memory under SUBNET, so the runs take the containers' one,
+    the same heartbeats over UDPv4 alone."""
     env = dict(os.environ)
     env.update(ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET",
                ROS_STATIC_PEERS=";".join(HOSTS.values()),
+               FASTRTPS_DEFAULT_PROFILES_FILE=str(UDP_PROFILE),
+               FASTDDS_DEFAULT_PROFILES_FILE=str(UDP_PROFILE),
                FASTDDS_BUILTIN_TRANSPORTS="UDPv4", PYTHONUNBUFFERED="1")
     return env
 
@@ -178,3 +190,73 @@ def test_cutting_one_hosts_link_leaves_the_run_going_with_the_others(network, tm
           f"after {latency} s; offline at ticks {[offline[w]['tick'] for w in sorted(offline)]};"
           f" {summary['ticks']} ticks, censored {summary['censored']}, "
           f"captures {summary['n_captures']}")
+
+
+PROBES_A_HOST = 6  # more than Fast DDS's default maxInitialPeersRange of 4
+
+
+def multicast_dropped(host: str, drop: bool) -> None:
+    """Drop (or stop dropping) every multicast datagram in and out of ``host``."""
+    action = "-A" if drop else "-D"
+    for chain in ("OUTPUT", "INPUT"):
+        subprocess.run(["ip", "netns", "exec", ns(host), "iptables", action, chain, "-d",
+                        "224.0.0.0/4", "-j", "DROP"], check=drop, capture_output=True,
+                       timeout=20)
+
+
+def hear_each_other(folder: Path, profile: Path | None) -> dict[str, list[str]]:
+    """Six probes on host a and six on host b, ROS_STATIC_PEERS and no multicast:
+    probe name -> the probes it heard."""
+    env = environment()
+    for key in ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE"):
+        env.pop(key, None)
+        if profile is not None:
+            env[key] = str(profile)
+    env.pop("FASTDDS_BUILTIN_TRANSPORTS", None)  # the defaults: shared memory and UDPv4
+    group = ProcessGroup(folder / "logs", env)
+    names = [f"{host}{i}" for host in ("a", "b") for i in range(PROBES_A_HOST)]
+    try:
+        for name in names:
+            group.start(name, ["ip", "netns", "exec", ns(name[0]), sys.executable,
+                               str(Path(__file__).with_name("peer_probe.py")), name, "10"])
+            time.sleep(0.3)  # in order: the participant indices follow the start order
+        end = time.monotonic() + 60
+        while any(m.running for m in group.members) and time.monotonic() < end:
+            time.sleep(0.2)
+    finally:
+        group.stop_all(grace=2.0)
+    heard = {}
+    for name in names:
+        lines = [ln for ln in (folder / "logs" / f"{name}.log").read_text().splitlines()
+                 if ln.startswith("{")]
+        assert lines, f"probe {name} printed nothing:\n" + group.last_lines(
+            next(m for m in group.members if m.name == name), 20)
+        heard[name] = json.loads(lines[-1])["heard"]
+    return heard
+
+
+@pytest.mark.parametrize("profile", ["config", "docker", "fast_dds_defaults"])
+def test_static_peers_without_multicast_reach_every_process_of_a_host(
+        network, tmp_path, profile):
+    """ROS_STATIC_PEERS gives Fast DDS hosts, not ports: it announces itself to the
+    first maxInitialPeersRange participants of each. Our profiles raise that from 4 to
+    32; with Fast DDS's defaults a host's fifth and sixth processes miss each other."""
+    if shutil.which("iptables") is None:
+        pytest.skip("no iptables to drop multicast with")
+    path = {"config": ROOT / "src" / "pursuit_bringup" / "config" / "fastdds.xml",
+            "docker": ROOT / "docker" / "fastdds_udp.xml", "fast_dds_defaults": None}[profile]
+    for host in ("a", "b"):
+        multicast_dropped(host, True)
+    try:
+        heard = hear_each_other(tmp_path, path)
+    finally:
+        for host in ("a", "b"):
+            multicast_dropped(host, False)
+    everyone = sorted(heard)
+    short = {name: len(names) for name, names in heard.items() if names != everyone}
+    print(f"\nFIGURE static peers, {profile}: {len(heard) - len(short)} of {len(heard)} "
+          f"probes heard all; the others heard {short}")
+    if path is None:
+        assert short, "with Fast DDS's defaults every probe found every other one"
+    else:
+        assert not short

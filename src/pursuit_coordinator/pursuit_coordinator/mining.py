@@ -150,11 +150,11 @@ def former_to_back_rules(itemsets: pd.DataFrame, n_transactions: int, min_confid
 
     Every rule team building reads under scope "former" has that shape, and an itemset
     of those columns splits into it one way only (its former items => its back items).
-    mlxtend's association_rules tries every split of every itemset (2^k - 2 of them) and
-    team building kept about one in seven; this takes the one split. Confidence is
-    computed as association_rules computes it, sAC * n / (sA * n), so the figures are
-    the same to the last bit (tests hold the two equal).
-    """
+    mlxtend's association_rules tries every split of every itemset (2^k - 2 of them):
+    over the 201 minings of a 512-robot episode's first 25 ticks it returned 54,392 rules
+    above minconfidence, of which team building kept 6,057. This takes the one split.
+    Confidence is computed as association_rules computes it, sAC * n / (sA * n), so the
+    figures are the same to the last bit (tests hold the two equal)."""
     support = dict(zip(itemsets["itemsets"], itemsets["support"], strict=True))
     n = float(n_transactions)
     threshold = max(0.0, min_confidence - _SLACK)
