@@ -13,7 +13,7 @@
   maxInitialPeersRange 32 (Fast DDS's default is 4): ROS_STATIC_PEERS names hosts, not
   ports, and Fast DDS announces itself only to the first maxInitialPeersRange
   participants of each; without multicast a host's fifth container was never found
-  (src/pursuit_bringup/config/fastdds.xml says what was measured).
+  (src/pursuit_bringup/config/fastdds_subnet.xml says what was measured).
 
   The writer profiles are those of src/pursuit_bringup/config/fastdds.xml (a 100 ms
   heartbeat, but for ROS's own bookkeeping topics: why is said there);

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import ast
 import importlib.util
+import os
 import re
 import shutil
 import subprocess
@@ -190,15 +191,28 @@ def test_container_profile_is_udp_only_and_keeps_the_heartbeat():
     types = {d.findtext("transport_id").strip(): d.findtext("type").strip()
              for d in docker.findall(".//transport_descriptor")}
     assert used and {types.get(t) for t in used} == {"UDPv4"}, f"transports {used} {types}"
-    native = _profiles(ROOT / "src" / "pursuit_bringup" / "config" / "fastdds.xml")
-    writers = [[ET.tostring(w) for w in profiles.findall(".//data_writer")]
-               for profiles in (docker, native)]
-    assert writers[0] == writers[1], "writer profiles differ"
-    named = {w.get("profile_name") for w in native.findall(".//data_writer")}
+    assert _writers(docker) == _writers(NATIVE), "writer profiles differ"
+    named = {w.get("profile_name") for w in NATIVE.findall(".//data_writer")}
     assert {"ros_discovery_info", "/parameter_events", "/rosout"} <= named
 
 
-@pytest.mark.parametrize("path", ["src/pursuit_bringup/config/fastdds.xml",
+NATIVE = _profiles(ROOT / "src" / "pursuit_bringup" / "config" / "fastdds.xml")
+
+
+def _writers(profiles: ET.Element) -> list[bytes]:
+    return [ET.tostring(w) for w in profiles.findall(".//data_writer")]
+
+
+def test_localhost_profile_sets_writers_only():
+    """Under LOCALHOST rmw_fastrtps adds its own transports to a profile's: a participant
+    profile in fastdds.xml opened a second set (tests/ros/test_fastdds_profiles.py)."""
+    assert NATIVE.find(".//participant") is None
+    assert NATIVE.find(".//transport_descriptors") is None
+    subnet = _profiles(ROOT / "src" / "pursuit_bringup" / "config" / "fastdds_subnet.xml")
+    assert _writers(subnet) == _writers(NATIVE), "writer profiles differ"
+
+
+@pytest.mark.parametrize("path", ["src/pursuit_bringup/config/fastdds_subnet.xml",
                                   "docker/fastdds_udp.xml"])
 def test_static_peers_reach_32_processes_a_host(path):
     """ROS_STATIC_PEERS lists hosts; Fast DDS announces itself to the first
@@ -220,7 +234,6 @@ def test_static_peers_reach_32_processes_a_host(path):
 
 def test_profile_for_large_graphs_keeps_discovery_on_localhost_with_more_indices():
     many = _profiles(ROOT / "src" / "pursuit_bringup" / "config" / "fastdds_localhost_many.xml")
-    native = _profiles(ROOT / "src" / "pursuit_bringup" / "config" / "fastdds.xml")
     participant = many.find(".//participant[@is_default_profile='true']")
     assert participant.findtext("rtps/useBuiltinTransports").strip() == "false"
     descriptors = {d.findtext("transport_id").strip(): d for d in many.iter("transport_descriptor")}
@@ -235,9 +248,7 @@ def test_profile_for_large_graphs_keeps_discovery_on_localhost_with_more_indices
         assert [a.text.strip() for a in builtin.findall(f"{locators}/locator/udpv4/address")] \
             == ["127.0.0.1"], locators
     assert builtin.find("metatrafficMulticastLocatorList") is None
-    writers = [[ET.tostring(w) for w in profiles.findall(".//data_writer")]
-               for profiles in (many, native)]
-    assert writers[0] == writers[1], "writer profiles differ"
+    assert _writers(many) == _writers(NATIVE), "writer profiles differ"
 
 
 def test_transport_probe_counts_only_fast_dds_segments():
@@ -252,6 +263,14 @@ def test_transport_probe_counts_only_fast_dds_segments():
             "7f04-7f05 rw-s 0 00:1a 8 /dev/shm/lttng-ust-wait-6\n")
     assert probe.shared_memory_segments(maps) == ["/dev/shm/fastrtps_9bb06d5c",
                                                   "/dev/shm/fastrtps_port7001"]
+    udp = ("  sl  local_address rem_address   st tx_queue rx_queue tr tm->when retrnsmt"
+           "   uid  timeout inode ref pointer drops\n"
+           "  1: 00000000:1CE9 00000000:0000 07 00000000:00000000 00:00000000 00000000"
+           "  0  0 4101 2 0000000000000000 0\n"
+           "  2: 0100007F:1CEB 00000000:0000 07 00000000:00000000 00:00000000 00000000"
+           "  0  0 4102 2 0000000000000000 0\n")
+    targets = ["socket:[4101]", "socket:[4999]", "pipe:[4102]", "/dev/null"]
+    assert probe.udp_socket_count(targets, [udp, ""]) == 1  # 4999: a TCP or unix socket
 
 
 # -- package.xml and imports ---------------------------------------------------------
@@ -375,7 +394,8 @@ def test_a_real_ros_install_gets_the_stacks_fast_dds_profile(tmp_path):
     """Without env.sh (ROS 2 from apt, the workspace sourced) the scripts still point
     Fast DDS at config/fastdds.xml, unless the shell names a profile already."""
     script = (f". {ROOT}/scripts/lib/load_env.sh; "
-              "unset FASTDDS_DEFAULT_PROFILES_FILE FASTRTPS_DEFAULT_PROFILES_FILE; "
+              "unset FASTDDS_DEFAULT_PROFILES_FILE FASTRTPS_DEFAULT_PROFILES_FILE "
+              "ROS_AUTOMATIC_DISCOVERY_RANGE; "
               f"export ROS_DISTRO=jazzy; pursuit_load_env {tmp_path} test; "
               "echo \"$FASTDDS_DEFAULT_PROFILES_FILE|$FASTRTPS_DEFAULT_PROFILES_FILE\"; "
               "export FASTDDS_DEFAULT_PROFILES_FILE=/mine.xml; "
@@ -385,6 +405,41 @@ def test_a_real_ros_install_gets_the_stacks_fast_dds_profile(tmp_path):
     assert result.returncode == 0, result.stderr
     profile = f"{tmp_path}/src/pursuit_bringup/config/fastdds.xml"
     assert result.stdout.splitlines() == [f"{profile}|{profile}", "/mine.xml"]
+
+
+@pytest.mark.parametrize("given, wanted", [
+    ("LOCALHOST", "fastdds.xml"), ("", "fastdds.xml"), ("SUBNET", "fastdds_subnet.xml"),
+    ("OFF", "fastdds_subnet.xml"), ("SYSTEM_DEFAULT", "fastdds_subnet.xml")])
+def test_the_scripts_pick_the_profile_of_the_discovery_range(tmp_path, given, wanted):
+    """Chosen at each script start, so a range exported after sourcing env.sh counts:
+    from either of the stack's profiles to the other, never over a user's own."""
+    config = f"{tmp_path}/src/pursuit_bringup/config"
+    lines = []
+    for before in ("", f"{config}/fastdds.xml", f"{config}/fastdds_subnet.xml", "/mine.xml"):
+        script = (f". {ROOT}/scripts/lib/load_env.sh; export ROS_AUTOMATIC_DISCOVERY_RANGE="
+                  f"{given}; export FASTDDS_DEFAULT_PROFILES_FILE={before} "
+                  f"FASTRTPS_DEFAULT_PROFILES_FILE={before}; pursuit_fastdds_profile "
+                  f"{tmp_path}; echo \"$FASTDDS_DEFAULT_PROFILES_FILE|"
+                  "$FASTRTPS_DEFAULT_PROFILES_FILE\"")
+        result = subprocess.run(["bash", "-uc", script], capture_output=True, text=True,
+                                timeout=60)
+        assert result.returncode == 0, result.stderr
+        lines.append(result.stdout.strip())
+    ours = f"{config}/{wanted}"
+    assert lines == [f"{ours}|{ours}"] * 3 + ["/mine.xml|/mine.xml"]
+
+
+@pytest.mark.parametrize("given, wanted", [("LOCALHOST", "fastdds.xml"),
+                                           ("SUBNET", "fastdds_subnet.xml")])
+def test_env_sh_picks_the_profile_of_the_discovery_range(given, wanted):
+    """env.sh (scripts/setup.sh writes it), sourced by hand, chooses as the scripts do."""
+    script = (f"export ROS_AUTOMATIC_DISCOVERY_RANGE={given}; . {ROOT}/env.sh; "
+              "echo \"$FASTDDS_DEFAULT_PROFILES_FILE|$FASTRTPS_DEFAULT_PROFILES_FILE\"")
+    result = subprocess.run(["env", "-i", f"PATH={os.environ['PATH']}", "bash", "-c", script],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    ours = f"{ROOT}/src/pursuit_bringup/config/{wanted}"
+    assert result.stdout.strip().splitlines()[-1] == f"{ours}|{ours}"
 
 
 def test_the_docker_context_leaves_out_the_venv_and_keeps_what_the_image_copies():

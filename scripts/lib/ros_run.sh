@@ -16,10 +16,9 @@ if [ -n "${PURSUIT_NODE_SCRIPT:-}" ] && { [ "${1:-}" = "-h" ] || [ "${1:-}" = "-
   echo "Parameters: README.md, 'The ROS graph'; a run's params.yaml lists every one."
   exit 0
 fi
-if [ -z "${PURSUIT_ENV_SOURCED:-}" ] && [ -f "$root/env.sh" ]; then
-  # shellcheck disable=SC1091
-  . "$root/env.sh"
-fi
+# shellcheck source=load_env.sh
+. "$root/scripts/lib/load_env.sh"
+pursuit_load_env "$root" "$(basename "$0")"
 if command -v ros2 >/dev/null 2>&1; then
   exec ros2 run "$pkg" "$exe" "$@"
 fi

@@ -1,7 +1,8 @@
 """One DDS participant for the discovery tests: says its name on /hello every 0.3 s
-and, after the given seconds, prints as JSON the names it heard (itself included).
+and, at the given deadline (seconds since the epoch, as time.time() gives: one deadline
+for every probe of a test), prints as JSON the names it heard (itself included).
 
-    python tests/ros/peer_probe.py NAME SECONDS
+    python tests/ros/peer_probe.py NAME DEADLINE
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from std_msgs.msg import String
 
 
 def main() -> None:
-    name, seconds = sys.argv[1], float(sys.argv[2])
+    name, deadline = sys.argv[1], float(sys.argv[2])
     rclpy.init()
     node = rclpy.create_node(f"probe_{name}")
     heard: set[str] = set()
@@ -23,8 +24,7 @@ def main() -> None:
         node.create_subscription(String, "/hello", lambda m: heard.add(m.data), 50)
         publisher = node.create_publisher(String, "/hello", 10)
         node.create_timer(0.3, lambda: publisher.publish(String(data=name)))
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
+        while time.time() < deadline:
             rclpy.spin_once(node, timeout_sec=0.1)
         print(json.dumps({"name": name, "heard": sorted(heard)}), flush=True)
     finally:

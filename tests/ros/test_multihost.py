@@ -103,15 +103,14 @@ UDP_PROFILE = ROOT / "docker" / "fastdds_udp.xml"
 
 def environment() -> dict[str, str]:
     """SUBNET discovery with static peers, over UDP only: the namespaces share /dev/shm,
-    so shared memory would bypass the links. The stack's own profile (config/fastdds.xml)
-    keeps Fast DDS's shared memory under SUBNET, so the runs take the containers' one,
-    the same heartbeats over UDPv4 alone."""
+    so shared memory would bypass the links. The stack's own SUBNET profile
+    (config/fastdds_subnet.xml) keeps Fast DDS's shared memory, so the runs take the
+    containers' one, the same heartbeats over UDPv4 alone."""
     env = dict(os.environ)
     env.update(ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET",
                ROS_STATIC_PEERS=";".join(HOSTS.values()),
                FASTRTPS_DEFAULT_PROFILES_FILE=str(UDP_PROFILE),
-               FASTDDS_DEFAULT_PROFILES_FILE=str(UDP_PROFILE),
-               FASTDDS_BUILTIN_TRANSPORTS="UDPv4", PYTHONUNBUFFERED="1")
+               FASTDDS_DEFAULT_PROFILES_FILE=str(UDP_PROFILE), PYTHONUNBUFFERED="1")
     return env
 
 
@@ -195,32 +194,45 @@ def test_cutting_one_hosts_link_leaves_the_run_going_with_the_others(network, tm
 PROBES_A_HOST = 6  # more than Fast DDS's default maxInitialPeersRange of 4
 
 
-def multicast_dropped(host: str, drop: bool) -> None:
-    """Drop (or stop dropping) every multicast datagram in and out of ``host``."""
-    action = "-A" if drop else "-D"
-    for chain in ("OUTPUT", "INPUT"):
-        subprocess.run(["ip", "netns", "exec", ns(host), "iptables", action, chain, "-d",
-                        "224.0.0.0/4", "-j", "DROP"], check=drop, capture_output=True,
-                       timeout=20)
+def multicast_dropped(host: str, drop: bool) -> bool:
+    """Drop (or stop dropping) every multicast datagram leaving ``host``; whether every
+    step worked. With tc, as iproute2 has it (this kernel has no tc drop action and no
+    iptables here): multicast out of eth0 is redirected to a veth whose peer is down,
+    which discards it. Multicast between the processes of one host still loops back."""
+    sink = "mcsink0"
+    steps = ([["ip", "link", "add", sink, "type", "veth", "peer", "name", "mcsink1"],
+              ["ip", "link", "set", sink, "up"],
+              ["tc", "qdisc", "add", "dev", "eth0", "clsact"],
+              ["tc", "filter", "add", "dev", "eth0", "egress", "protocol", "ip", "u32",
+               "match", "ip", "dst", "224.0.0.0/4", "action", "mirred", "egress",
+               "redirect", "dev", sink]] if drop else
+             [["tc", "qdisc", "del", "dev", "eth0", "clsact"], ["ip", "link", "del", sink]])
+    done = True
+    for step in steps:
+        done &= subprocess.run(["ip", "netns", "exec", ns(host), *step], capture_output=True,
+                               timeout=20).returncode == 0
+    return done
 
 
 def hear_each_other(folder: Path, profile: Path | None) -> dict[str, list[str]]:
     """Six probes on host a and six on host b, ROS_STATIC_PEERS and no multicast:
-    probe name -> the probes it heard."""
+    probe name -> the probes it heard, by a deadline common to all (so that a loaded
+    machine's slow start shortens nobody's time to hear the last one)."""
     env = environment()
     for key in ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE"):
         env.pop(key, None)
         if profile is not None:
             env[key] = str(profile)
-    env.pop("FASTDDS_BUILTIN_TRANSPORTS", None)  # the defaults: shared memory and UDPv4
     group = ProcessGroup(folder / "logs", env)
     names = [f"{host}{i}" for host in ("a", "b") for i in range(PROBES_A_HOST)]
+    deadline = time.time() + 0.3 * len(names) + 15  # 15 s after the last start
     try:
         for name in names:
             group.start(name, ["ip", "netns", "exec", ns(name[0]), sys.executable,
-                               str(Path(__file__).with_name("peer_probe.py")), name, "10"])
+                               str(Path(__file__).with_name("peer_probe.py")), name,
+                               f"{deadline:.3f}"])
             time.sleep(0.3)  # in order: the participant indices follow the start order
-        end = time.monotonic() + 60
+        end = time.monotonic() + (deadline - time.time()) + 60
         while any(m.running for m in group.members) and time.monotonic() < end:
             time.sleep(0.2)
     finally:
@@ -241,13 +253,13 @@ def test_static_peers_without_multicast_reach_every_process_of_a_host(
     """ROS_STATIC_PEERS gives Fast DDS hosts, not ports: it announces itself to the
     first maxInitialPeersRange participants of each. Our profiles raise that from 4 to
     32; with Fast DDS's defaults a host's fifth and sixth processes miss each other."""
-    if shutil.which("iptables") is None:
-        pytest.skip("no iptables to drop multicast with")
-    path = {"config": ROOT / "src" / "pursuit_bringup" / "config" / "fastdds.xml",
+    if shutil.which("tc") is None:
+        pytest.skip("no tc (iproute2) to drop multicast with")
+    path = {"config": ROOT / "src" / "pursuit_bringup" / "config" / "fastdds_subnet.xml",
             "docker": ROOT / "docker" / "fastdds_udp.xml", "fast_dds_defaults": None}[profile]
-    for host in ("a", "b"):
-        multicast_dropped(host, True)
     try:
+        if not all([multicast_dropped(host, True) for host in ("a", "b")]):
+            pytest.skip("tc could not drop multicast in the namespaces")
         heard = hear_each_other(tmp_path, path)
     finally:
         for host in ("a", "b"):
@@ -256,7 +268,8 @@ def test_static_peers_without_multicast_reach_every_process_of_a_host(
     short = {name: len(names) for name, names in heard.items() if names != everyone}
     print(f"\nFIGURE static peers, {profile}: {len(heard) - len(short)} of {len(heard)} "
           f"probes heard all; the others heard {short}")
-    if path is None:
-        assert short, "with Fast DDS's defaults every probe found every other one"
+    if path is None:  # announced to by nobody of the other host: its 5th and 6th
+        late = {f"{host}{i}" for host in ("a", "b") for i in range(4, PROBES_A_HOST)}
+        assert set(short) == late, "with Fast DDS's defaults only the late ones miss"
     else:
         assert not short

@@ -22,40 +22,14 @@
   data_writer profile named like a topic to that topic's writers (ros_discovery_info,
   /parameter_events and /rosout below keep Fast DDS's 3 s default).
 
-  The participant profile (used when ROS_AUTOMATIC_DISCOVERY_RANGE is SUBNET: under
-  LOCALHOST, the scripts' default, rmw_fastrtps sets the transports itself) is Fast DDS's
-  own pair of transports, shared memory and UDPv4, with one change: maxInitialPeersRange
-  32 instead of 4. A peer of ROS_STATIC_PEERS is an address without a port, and Fast DDS
-  announces itself there to the discovery ports of participant indices 0 to
-  maxInitialPeersRange - 1 only. Where multicast does not reach (Wi-Fi, cloud, VPN: the
-  case static peers are for), a host's fifth process and later ones were never
-  announced to, so two of them on different hosts, or on one host, never met. Measured
-  here (tests/ros/test_multihost.py, six processes on each of two network namespaces,
-  multicast dropped): with Fast DDS's defaults the fifth and sixth of each host heard 9
-  of the 12; with this profile all heard all 12.
+  No participant profile here: under ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (the
+  scripts' default) rmw_fastrtps adds its own shared-memory and UDP transports to any the
+  profile names, so one here would open a second set. Under any other range the scripts
+  (scripts/lib/load_env.sh) take fastdds_subnet.xml instead: these writer profiles and a
+  participant that reaches 32 processes a host through ROS_STATIC_PEERS.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>pursuit_shm</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
-      <transport_descriptor>
-        <transport_id>pursuit_udpv4</transport_id>
-        <type>UDPv4</type>
-        <maxInitialPeersRange>32</maxInitialPeersRange>
-      </transport_descriptor>
-    </transport_descriptors>
-    <participant profile_name="pursuit_participant" is_default_profile="true">
-      <rtps>
-        <userTransports>
-          <transport_id>pursuit_shm</transport_id>
-          <transport_id>pursuit_udpv4</transport_id>
-        </userTransports>
-        <useBuiltinTransports>false</useBuiltinTransports>
-      </rtps>
-    </participant>
     <data_writer profile_name="pursuit_default_writer" is_default_profile="true">
       <times>
         <heartbeatPeriod>
