@@ -156,6 +156,10 @@ def former_to_back_rules(itemsets: pd.DataFrame, n_transactions: int, min_confid
     Confidence is computed as association_rules computes it, sAC * n / (sA * n), so the
     figures are the same to the last bit (tests hold the two equal)."""
     support = dict(zip(itemsets["itemsets"], itemsets["support"], strict=True))
+    beyond = set().union(*support) - FORMER_ITEMS - BACK_ITEMS
+    if beyond:  # the one split would drop these items and misstate the rule
+        raise ValueError(f"itemsets hold items outside k1..k5: {sorted(beyond)}; "
+                         "mine over columns_for_teams('former')")
     n = float(n_transactions)
     threshold = max(0.0, min_confidence - _SLACK)
     rules = []

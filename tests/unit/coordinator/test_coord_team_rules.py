@@ -62,3 +62,27 @@ def test_paper_shaped_rules_equal_association_rules_to_the_last_bit(algorithm, m
             [(r, r.support.hex(), r.confidence.hex()) for r in want]
         compared += len(want)
     assert compared > 100  # the inputs do make rules
+
+
+@pytest.mark.parametrize("algorithm", ["apriori", "fpgrowth"])
+def test_a_rule_exactly_at_min_confidence_is_kept_by_both_miners(algorithm, monkeypatch):
+    """Confidence 2/3 (not a binary fraction) at minconfidence 2/3: kept by both routes,
+    and dropped by both a hair above it."""
+    monkeypatch.setattr(mining, "_TEAM_RULES", {})
+    hit = frozenset({"a1", "b1", "c2", "d2", "e1", "f1"})
+    miss = frozenset({"a1", "b1", "c1", "d1", "e1", "f1"})
+    transactions = [hit, miss, hit]
+    rule = (frozenset({"a1", "b1", "e1"}), frozenset({"c2", "d2"}))
+    for conf, kept in ((2 / 3, True), (2 / 3 + 1e-6, False)):
+        got = mine_team_rules(transactions, 0.5, conf, algorithm, "former")
+        want = mine_rules(transactions, 0.5, conf, algorithm, relevant_to_teams("former"),
+                          columns_for_teams("former"))
+        assert got == want
+        assert (rule in {(r.antecedent, r.consequent) for r in got}) is kept
+
+
+def test_former_to_back_rules_refuses_itemsets_beyond_the_paper_columns():
+    """Its one split ignores any other item, which would misstate the support."""
+    itemsets = mining.frequent_itemsets([frozenset({"a1", "c2", "f1"})] * 2, 0.5, "apriori")
+    with pytest.raises(ValueError, match="f1"):
+        mining.former_to_back_rules(itemsets, 2, 0.5, relevant_to_teams("former"))
