@@ -6,9 +6,9 @@ file's commands and parameters must make a complete run. This reads the file the
 compose does (the x-node merge, ``${VAR:-default}`` interpolation, shell-like splitting
 of a string command), runs every service's command with ``scripts/lib/ros_run.sh`` in
 place of ``ros2 run`` (it calls ``ros2 run`` when there is one), maps the ``/runs``
-volume to a host folder and the image's Fast DDS profile to docker/fastdds_udp.xml, and
-waits for every process. Discovery stays on this host (LOCALHOST) unless
-ROS_AUTOMATIC_DISCOVERY_RANGE is set.
+volume to a host folder and the image's Fast DDS profile to docker/fastdds_udp.xml (to
+config/fastdds.xml under LOCALHOST: ``local_profile``), and waits for every process.
+Discovery stays on this host (LOCALHOST) unless ROS_AUTOMATIC_DISCOVERY_RANGE is set.
 
     python3 docker/compose_local.py --runs /tmp/runs --timeout 300
     (after `. env.sh`; RUN_NAME, SEED, ROS_DOMAIN_ID as for compose)
@@ -129,13 +129,23 @@ def local_command(service: Service, mounts: dict[str, str]) -> list[str]:
     return [str(ROOT / "scripts" / "lib" / "ros_run.sh"), package, executable, *mapped]
 
 
+def local_profile(discovery_range: str) -> Path:
+    """The image's UDP-only profile, but under LOCALHOST the stack's writer-only one:
+    there rmw_fastrtps opens its own shared memory and UDP whatever a profile says, and
+    the image's UDPv4 would be a second UDP transport (one node: 6 UDP sockets, 5 without;
+    docker/transport_probe.py)."""
+    if discovery_range == "LOCALHOST":
+        return ROOT / "src" / "pursuit_bringup" / "config" / "fastdds.xml"
+    return ROOT / "docker" / "fastdds_udp.xml"
+
+
 def _environment(service: Service) -> dict[str, str]:
     env = dict(os.environ)
     env.update({k: v for k, v in service.environment.items() if v != ""})
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE",
-                                                          "LOCALHOST")
+                                                          "LOCALHOST") or "LOCALHOST"
     for variable in ("FASTDDS_DEFAULT_PROFILES_FILE", "FASTRTPS_DEFAULT_PROFILES_FILE"):
-        env[variable] = str(ROOT / "docker" / "fastdds_udp.xml")
+        env[variable] = str(local_profile(env["ROS_AUTOMATIC_DISCOVERY_RANGE"]))
     env["PYTHONUNBUFFERED"] = "1"
     return env
 

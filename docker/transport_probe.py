@@ -66,7 +66,9 @@ def main() -> int:
         node.destroy_node()
     finally:
         rclpy.shutdown()
-    profile = os.environ.get("FASTDDS_DEFAULT_PROFILES_FILE", "(none)")
+    # Fast DDS 2.14 (Jazzy) reads FASTRTPS_..., Fast DDS 3 FASTDDS_...
+    profile = (os.environ.get("FASTRTPS_DEFAULT_PROFILES_FILE")
+               or os.environ.get("FASTDDS_DEFAULT_PROFILES_FILE") or "(none)")
     discovery = os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "(unset)")
     if "--json" in sys.argv[1:]:
         print(json.dumps({"profile": profile, "discovery_range": discovery,

@@ -142,13 +142,12 @@ if [ -z "\${PURSUIT_ENV_SOURCED:-}" ]; then
   [ -n "\${PYTHONWARNINGS:-}" ] || export PYTHONWARNINGS="ignore:module 'sre_:DeprecationWarning"
   # One machine by default; set SUBNET (and a shared ROS_DOMAIN_ID) to run across hosts.
   export ROS_AUTOMATIC_DISCOVERY_RANGE="\${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
-  # The stack's Fast DDS profile for that range (the files say why; the scripts choose
-  # again at each start, scripts/lib/load_env.sh, so a range exported later counts too).
-  _pursuit_profile="$root/src/pursuit_bringup/config/fastdds.xml"
-  [ "\$ROS_AUTOMATIC_DISCOVERY_RANGE" = LOCALHOST ] || _pursuit_profile="$root/src/pursuit_bringup/config/fastdds_subnet.xml"
-  export FASTRTPS_DEFAULT_PROFILES_FILE="\${FASTRTPS_DEFAULT_PROFILES_FILE:-\$_pursuit_profile}"
-  export FASTDDS_DEFAULT_PROFILES_FILE="\${FASTDDS_DEFAULT_PROFILES_FILE:-\$_pursuit_profile}"
-  unset _pursuit_profile
+  # The stack's Fast DDS profile for that range, unless you name your own (the rule and
+  # why: scripts/lib/fastdds_profile.sh; the scripts apply it again at each start, so a
+  # range exported later counts too).
+  # shellcheck disable=SC1091
+  . "$root/scripts/lib/fastdds_profile.sh"
+  pursuit_fastdds_profile "$root"
   # colcon's setup files read unset variables: source them without nounset.
   case \$- in *u*) _pursuit_nounset=1; set +u ;; *) _pursuit_nounset= ;; esac
   # shellcheck disable=SC1091

@@ -3,16 +3,21 @@ property tests draw the same examples every run, and every test carries a marker
 
 The domain id is reserved for the whole session with ros-jazzy-domain-coordinator (it
 holds a socket per id, so parallel runs on one machine never share a domain), and
-discovery stays on localhost. Set before any rclpy context exists, and inherited by the
-processes the multi-process tests start.
+discovery stays on localhost, with the stack's Fast DDS profile for it. Set before any
+rclpy context exists, and inherited by the processes the multi-process tests start.
 """
 
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import pytest
 from hypothesis import settings
+
+from pursuit_bringup.dds_profiles import profile_changes
+
+CONFIG = Path(__file__).resolve().parents[1] / "src" / "pursuit_bringup" / "config"
 
 # Property tests: the same examples every run (a failure reproduces), no per-example
 # deadline (a timed check is a benchmark's job; this machine's load varies).
@@ -39,4 +44,7 @@ def isolated_ros_domain():
         os.environ["ROS_DOMAIN_ID"] = str(did)
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
         os.environ.pop("ROS_STATIC_PEERS", None)
+        os.environ.pop("FASTDDS_BUILTIN_TRANSPORTS", None)
+        # The stack's profile for LOCALHOST, if the shell had picked the SUBNET one.
+        os.environ.update(profile_changes(CONFIG, os.environ))
         yield did

@@ -149,6 +149,13 @@ def test_compose_interpolation_follows_compose():
         COMPOSE.interpolate("$SEED", env)
 
 
+def test_compose_local_takes_the_writer_profile_under_localhost():
+    """Under LOCALHOST rmw_fastrtps opens its own transports, and the image's UDPv4 one
+    would be a second (tests/ros/test_fastdds_profiles.py measures the others)."""
+    assert COMPOSE.local_profile("LOCALHOST") == NATIVE_PATH
+    assert COMPOSE.local_profile("SUBNET") == ROOT / "docker" / "fastdds_udp.xml"
+
+
 # -- Dockerfile and Fast DDS ---------------------------------------------------------
 def _dockerfile() -> list[tuple[str, str]]:
     text = (ROOT / "docker" / "Dockerfile").read_text().replace("\\\n", " ")
@@ -196,7 +203,8 @@ def test_container_profile_is_udp_only_and_keeps_the_heartbeat():
     assert {"ros_discovery_info", "/parameter_events", "/rosout"} <= named
 
 
-NATIVE = _profiles(ROOT / "src" / "pursuit_bringup" / "config" / "fastdds.xml")
+NATIVE_PATH = ROOT / "src" / "pursuit_bringup" / "config" / "fastdds.xml"
+NATIVE = _profiles(NATIVE_PATH)
 
 
 def _writers(profiles: ET.Element) -> list[bytes]:
@@ -391,48 +399,31 @@ def test_shell_script_passes_shellcheck(script):
 
 
 def test_a_real_ros_install_gets_the_stacks_fast_dds_profile(tmp_path):
-    """Without env.sh (ROS 2 from apt, the workspace sourced) the scripts still point
-    Fast DDS at config/fastdds.xml, unless the shell names a profile already."""
+    """Without env.sh (ROS 2 from apt, the workspace sourced) the scripts still default
+    to LOCALHOST discovery (rcl's own default is SUBNET) and point Fast DDS at
+    config/fastdds.xml, unless the shell names a profile already."""
     script = (f". {ROOT}/scripts/lib/load_env.sh; "
               "unset FASTDDS_DEFAULT_PROFILES_FILE FASTRTPS_DEFAULT_PROFILES_FILE "
               "ROS_AUTOMATIC_DISCOVERY_RANGE; "
               f"export ROS_DISTRO=jazzy; pursuit_load_env {tmp_path} test; "
-              "echo \"$FASTDDS_DEFAULT_PROFILES_FILE|$FASTRTPS_DEFAULT_PROFILES_FILE\"; "
-              "export FASTDDS_DEFAULT_PROFILES_FILE=/mine.xml; "
-              f"pursuit_load_env {tmp_path} test; echo \"$FASTDDS_DEFAULT_PROFILES_FILE\"")
+              "echo \"$ROS_AUTOMATIC_DISCOVERY_RANGE|$FASTDDS_DEFAULT_PROFILES_FILE|"
+              "$FASTRTPS_DEFAULT_PROFILES_FILE\"; "
+              "export FASTRTPS_DEFAULT_PROFILES_FILE=/mine.xml; "
+              f"pursuit_load_env {tmp_path} test; echo \"$FASTRTPS_DEFAULT_PROFILES_FILE\"")
     result = subprocess.run(["bash", "-c", script], capture_output=True, text=True,
                             timeout=60)
     assert result.returncode == 0, result.stderr
     profile = f"{tmp_path}/src/pursuit_bringup/config/fastdds.xml"
-    assert result.stdout.splitlines() == [f"{profile}|{profile}", "/mine.xml"]
-
-
-@pytest.mark.parametrize("given, wanted", [
-    ("LOCALHOST", "fastdds.xml"), ("", "fastdds.xml"), ("SUBNET", "fastdds_subnet.xml"),
-    ("OFF", "fastdds_subnet.xml"), ("SYSTEM_DEFAULT", "fastdds_subnet.xml")])
-def test_the_scripts_pick_the_profile_of_the_discovery_range(tmp_path, given, wanted):
-    """Chosen at each script start, so a range exported after sourcing env.sh counts:
-    from either of the stack's profiles to the other, never over a user's own."""
-    config = f"{tmp_path}/src/pursuit_bringup/config"
-    lines = []
-    for before in ("", f"{config}/fastdds.xml", f"{config}/fastdds_subnet.xml", "/mine.xml"):
-        script = (f". {ROOT}/scripts/lib/load_env.sh; export ROS_AUTOMATIC_DISCOVERY_RANGE="
-                  f"{given}; export FASTDDS_DEFAULT_PROFILES_FILE={before} "
-                  f"FASTRTPS_DEFAULT_PROFILES_FILE={before}; pursuit_fastdds_profile "
-                  f"{tmp_path}; echo \"$FASTDDS_DEFAULT_PROFILES_FILE|"
-                  "$FASTRTPS_DEFAULT_PROFILES_FILE\"")
-        result = subprocess.run(["bash", "-uc", script], capture_output=True, text=True,
-                                timeout=60)
-        assert result.returncode == 0, result.stderr
-        lines.append(result.stdout.strip())
-    ours = f"{config}/{wanted}"
-    assert lines == [f"{ours}|{ours}"] * 3 + ["/mine.xml|/mine.xml"]
+    assert result.stdout.splitlines() == [f"LOCALHOST|{profile}|{profile}", "/mine.xml"]
 
 
 @pytest.mark.parametrize("given, wanted", [("LOCALHOST", "fastdds.xml"),
                                            ("SUBNET", "fastdds_subnet.xml")])
 def test_env_sh_picks_the_profile_of_the_discovery_range(given, wanted):
-    """env.sh (scripts/setup.sh writes it), sourced by hand, chooses as the scripts do."""
+    """env.sh (scripts/setup.sh writes it), sourced by hand, chooses as the scripts do
+    (tests/unit/bringup/test_dds_profiles.py holds the rule itself)."""
+    if not (ROOT / "env.sh").is_file():
+        pytest.skip("no env.sh here (scripts/setup.sh writes it; a real ROS install has none)")
     script = (f"export ROS_AUTOMATIC_DISCOVERY_RANGE={given}; . {ROOT}/env.sh; "
               "echo \"$FASTDDS_DEFAULT_PROFILES_FILE|$FASTRTPS_DEFAULT_PROFILES_FILE\"")
     result = subprocess.run(["env", "-i", f"PATH={os.environ['PATH']}", "bash", "-c", script],
@@ -440,6 +431,13 @@ def test_env_sh_picks_the_profile_of_the_discovery_range(given, wanted):
     assert result.returncode == 0, result.stderr
     ours = f"{ROOT}/src/pursuit_bringup/config/{wanted}"
     assert result.stdout.strip().splitlines()[-1] == f"{ours}|{ours}"
+
+
+def test_setup_writes_an_env_sh_that_takes_the_profile_rule():
+    """The heredoc itself (a broken one would pass the test above until setup re-ran)."""
+    text = (ROOT / "scripts" / "setup.sh").read_text()
+    assert '. "$root/scripts/lib/fastdds_profile.sh"' in text
+    assert 'pursuit_fastdds_profile "$root"' in text
 
 
 def test_the_docker_context_leaves_out_the_venv_and_keeps_what_the_image_copies():

@@ -2,6 +2,11 @@
 # Sourced by the scripts: the stack's environment. With env.sh (scripts/setup.sh, ROS 2
 # from wheels) that file; on a real ROS 2 install, the shell the user sourced
 # (/opt/ros/jazzy/setup.bash and install/setup.bash). Otherwise one line saying what to do.
+# Either way discovery defaults to LOCALHOST (rcl's own default is SUBNET) and Fast DDS
+# takes the stack's profile for the range in force (scripts/lib/fastdds_profile.sh).
+# shellcheck source=fastdds_profile.sh
+. "$(dirname "${BASH_SOURCE[0]}")/fastdds_profile.sh"
+
 pursuit_load_env() {
   local root=$1 me=$2
   if [ -f "$root/env.sh" ]; then
@@ -13,21 +18,6 @@ pursuit_load_env() {
     echo "$me: no env.sh; run scripts/setup.sh (or make run), or source ROS 2 and this workspace's install/setup.bash" >&2
     exit 1
   fi
+  export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
   pursuit_fastdds_profile "$root"
-}
-
-# The stack's Fast DDS profile for the discovery range in force, unless the shell names
-# one of its own: config/fastdds.xml under LOCALHOST (writer heartbeats only, since
-# rmw_fastrtps sets the transports there itself), config/fastdds_subnet.xml under any
-# other range (the same writers, and ROS_STATIC_PEERS reaching 32 processes a host).
-# Decided here, at each start, so that a range exported after env.sh still counts.
-pursuit_fastdds_profile() {
-  local config="$1/src/pursuit_bringup/config" wanted=fastdds_subnet.xml variable
-  [ "${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}" = LOCALHOST ] && wanted=fastdds.xml
-  for variable in FASTDDS_DEFAULT_PROFILES_FILE FASTRTPS_DEFAULT_PROFILES_FILE; do
-    case "${!variable:-}" in
-      "" | "$config/fastdds.xml" | "$config/fastdds_subnet.xml")
-        export "$variable=$config/$wanted" ;;
-    esac
-  done
 }

@@ -18,7 +18,7 @@ if [ -n "${PURSUIT_NODE_SCRIPT:-}" ] && { [ "${1:-}" = "-h" ] || [ "${1:-}" = "-
 fi
 # shellcheck source=load_env.sh
 . "$root/scripts/lib/load_env.sh"
-pursuit_load_env "$root" "$(basename "$0")"
+pursuit_load_env "$root" "$(basename "${PURSUIT_NODE_SCRIPT:-$0}")"
 if command -v ros2 >/dev/null 2>&1; then
   exec ros2 run "$pkg" "$exe" "$@"
 fi

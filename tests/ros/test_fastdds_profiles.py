@@ -22,12 +22,13 @@ pytestmark = pytest.mark.ros
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = ROOT / "src" / "pursuit_bringup" / "config"
 PROBE = ROOT / "docker" / "transport_probe.py"
-VARIABLES = ("FASTDDS_DEFAULT_PROFILES_FILE", "FASTRTPS_DEFAULT_PROFILES_FILE")
+VARIABLES = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE")
 
 
 def transports(discovery_range: str, profile: Path | None) -> tuple[int, int]:
     """(shared-memory segments, UDP sockets) of a one-node process."""
-    env = {k: v for k, v in os.environ.items() if k not in VARIABLES}
+    env = {k: v for k, v in os.environ.items()
+           if k not in VARIABLES and k != "FASTDDS_BUILTIN_TRANSPORTS"}
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = discovery_range
     if profile is not None:
         env.update({variable: str(profile) for variable in VARIABLES})
@@ -48,3 +49,11 @@ def test_the_ranges_profile_opens_fast_dds_own_transports(discovery_range, profi
           f"{without} without a profile, {with_profile} with {profile}")
     assert without[0] > 0, "no shared memory at all? the comparison would prove nothing"
     assert with_profile == without
+
+
+def test_the_containers_profile_opens_no_shared_memory_under_subnet():
+    """docker/fastdds_udp.xml: containers without a common /dev/shm must not try it."""
+    segments, sockets = transports("SUBNET", ROOT / "docker" / "fastdds_udp.xml")
+    print(f"\nFIGURE docker/fastdds_udp.xml under SUBNET: {segments} segments, {sockets} UDP "
+          "sockets")
+    assert segments == 0 and sockets > 0

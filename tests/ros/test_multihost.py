@@ -25,7 +25,7 @@ from pathlib import Path
 import pytest
 
 from pursuit_bringup.episode import run_headless
-from pursuit_bringup.launch_processes import ProcessGroup
+from pursuit_bringup.launch_processes import Managed, ProcessGroup
 from pursuit_bringup.launch_pursuit import _commands
 from pursuit_bringup.params_file import node_parameters, write_params_file
 from pursuit_bringup.run_config import RunConfig
@@ -111,6 +111,7 @@ def environment() -> dict[str, str]:
                ROS_STATIC_PEERS=";".join(HOSTS.values()),
                FASTRTPS_DEFAULT_PROFILES_FILE=str(UDP_PROFILE),
                FASTDDS_DEFAULT_PROFILES_FILE=str(UDP_PROFILE), PYTHONUNBUFFERED="1")
+    env.pop("FASTDDS_BUILTIN_TRANSPORTS", None)  # the profile names the transports
     return env
 
 
@@ -194,11 +195,12 @@ def test_cutting_one_hosts_link_leaves_the_run_going_with_the_others(network, tm
 PROBES_A_HOST = 6  # more than Fast DDS's default maxInitialPeersRange of 4
 
 
-def multicast_dropped(host: str, drop: bool) -> bool:
-    """Drop (or stop dropping) every multicast datagram leaving ``host``; whether every
-    step worked. With tc, as iproute2 has it (this kernel has no tc drop action and no
-    iptables here): multicast out of eth0 is redirected to a veth whose peer is down,
-    which discards it. Multicast between the processes of one host still loops back."""
+def multicast_dropped(host: str, drop: bool) -> str | None:
+    """Drop (or stop dropping) every multicast datagram leaving ``host``; None when every
+    step worked, else what the first failing one said. With tc, as iproute2 has it (this
+    kernel has no tc drop action and there is no iptables here): multicast out of eth0
+    is redirected to a veth whose peer is down, which discards it. Multicast between the
+    processes of one host still loops back."""
     sink = "mcsink0"
     steps = ([["ip", "link", "add", sink, "type", "veth", "peer", "name", "mcsink1"],
               ["ip", "link", "set", sink, "up"],
@@ -207,17 +209,33 @@ def multicast_dropped(host: str, drop: bool) -> bool:
                "match", "ip", "dst", "224.0.0.0/4", "action", "mirred", "egress",
                "redirect", "dev", sink]] if drop else
              [["tc", "qdisc", "del", "dev", "eth0", "clsact"], ["ip", "link", "del", sink]])
-    done = True
+    failure = None
     for step in steps:
-        done &= subprocess.run(["ip", "netns", "exec", ns(host), *step], capture_output=True,
-                               timeout=20).returncode == 0
-    return done
+        result = subprocess.run(["ip", "netns", "exec", ns(host), *step],
+                                capture_output=True, text=True, timeout=20)
+        if result.returncode != 0 and failure is None:
+            failure = f"{' '.join(step)}: {result.stderr.strip()}"
+    return failure
+
+
+HEARING_SECONDS = 15.0  # after the last probe is up: five of Fast DDS's 3 s announcement rounds
+
+
+def _wait_for_line(group: ProcessGroup, member: Managed, line: str, timeout: float) -> None:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if member.log_path.is_file() and line in member.log_path.read_text().splitlines():
+            return
+        if not member.running:
+            break
+        time.sleep(0.05)
+    pytest.fail(f"{member.name} did not print {line!r}:\n" + group.last_lines(member, 20))
 
 
 def hear_each_other(folder: Path, profile: Path | None) -> dict[str, list[str]]:
     """Six probes on host a and six on host b, ROS_STATIC_PEERS and no multicast:
-    probe name -> the probes it heard, by a deadline common to all (so that a loaded
-    machine's slow start shortens nobody's time to hear the last one)."""
+    probe name -> the probes it heard, all asked at once, HEARING_SECONDS after the last
+    one is up (so that a loaded machine's slow start shortens nobody's time)."""
     env = environment()
     for key in ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE"):
         env.pop(key, None)
@@ -225,14 +243,18 @@ def hear_each_other(folder: Path, profile: Path | None) -> dict[str, list[str]]:
             env[key] = str(profile)
     group = ProcessGroup(folder / "logs", env)
     names = [f"{host}{i}" for host in ("a", "b") for i in range(PROBES_A_HOST)]
-    deadline = time.time() + 0.3 * len(names) + 15  # 15 s after the last start
+    stop = folder / "stop"
     try:
         for name in names:
-            group.start(name, ["ip", "netns", "exec", ns(name[0]), sys.executable,
-                               str(Path(__file__).with_name("peer_probe.py")), name,
-                               f"{deadline:.3f}"])
-            time.sleep(0.3)  # in order: the participant indices follow the start order
-        end = time.monotonic() + (deadline - time.time()) + 60
+            member = group.start(name, ["ip", "netns", "exec", ns(name[0]), sys.executable,
+                                        str(Path(__file__).with_name("peer_probe.py")), name,
+                                        str(stop)])
+            # One at a time: a participant's index is the lowest free one when it is
+            # created, so the next probe starts only once this one holds its own.
+            _wait_for_line(group, member, "ready", 60)
+        time.sleep(HEARING_SECONDS)  # every probe, the last one too, has this long
+        stop.touch()
+        end = time.monotonic() + 60
         while any(m.running for m in group.members) and time.monotonic() < end:
             time.sleep(0.2)
     finally:
@@ -258,8 +280,9 @@ def test_static_peers_without_multicast_reach_every_process_of_a_host(
     path = {"config": ROOT / "src" / "pursuit_bringup" / "config" / "fastdds_subnet.xml",
             "docker": ROOT / "docker" / "fastdds_udp.xml", "fast_dds_defaults": None}[profile]
     try:
-        if not all([multicast_dropped(host, True) for host in ("a", "b")]):
-            pytest.skip("tc could not drop multicast in the namespaces")
+        failures = [f for f in [multicast_dropped(host, True) for host in ("a", "b")] if f]
+        if failures:
+            pytest.skip(f"tc could not drop multicast in the namespaces: {failures[0]}")
         heard = hear_each_other(tmp_path, path)
     finally:
         for host in ("a", "b"):

@@ -1,8 +1,10 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  Fast DDS profile of the pursuit stack (env.sh, and the scripts on a real ROS 2
-  install, point FASTRTPS_DEFAULT_PROFILES_FILE / FASTDDS_DEFAULT_PROFILES_FILE here;
-  the docker image uses docker/fastdds_udp.xml, UDP only with the same heartbeats).
+  Fast DDS profile of the pursuit stack under ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+  (the scripts' default): env.sh and the scripts point FASTRTPS_DEFAULT_PROFILES_FILE and
+  FASTDDS_DEFAULT_PROFILES_FILE here, and at fastdds_subnet.xml under any other range
+  (scripts/lib/fastdds_profile.sh); the docker image uses docker/fastdds_udp.xml, UDP
+  only with the same heartbeats.
 
   Why: the protocol's topics are reliable + transient_local. A sample written before a
   writer has matched a reader (DDS discovery is not symmetric in time) reaches that
@@ -25,8 +27,8 @@
   No participant profile here: under ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (the
   scripts' default) rmw_fastrtps adds its own shared-memory and UDP transports to any the
   profile names, so one here would open a second set. Under any other range the scripts
-  (scripts/lib/load_env.sh) take fastdds_subnet.xml instead: these writer profiles and a
-  participant that reaches 32 processes a host through ROS_STATIC_PEERS.
+  take fastdds_subnet.xml instead: these writer profiles and a participant that reaches
+  32 processes a host through ROS_STATIC_PEERS.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

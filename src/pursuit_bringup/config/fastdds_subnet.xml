@@ -1,9 +1,10 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
   Fast DDS profile of the pursuit stack for discovery beyond one host
-  (ROS_AUTOMATIC_DISCOVERY_RANGE SUBNET, SYSTEM_DEFAULT or OFF with ROS_STATIC_PEERS).
-  scripts/lib/load_env.sh points FASTDDS_DEFAULT_PROFILES_FILE here instead of at
-  fastdds.xml whenever the range is not LOCALHOST; the writer profiles are those of
+  (ROS_AUTOMATIC_DISCOVERY_RANGE SUBNET or SYSTEM_DEFAULT, with or without
+  ROS_STATIC_PEERS). The scripts (scripts/lib/fastdds_profile.sh) point
+  FASTRTPS_DEFAULT_PROFILES_FILE here instead of at fastdds.xml whenever the range is not
+  LOCALHOST and FASTDDS_BUILTIN_TRANSPORTS is unset; the writer profiles are those of
   fastdds.xml (a 100 ms heartbeat, but for ROS's own bookkeeping topics: why is said
   there), and tests/test_static_install.py checks that they agree.
 
@@ -14,8 +15,9 @@
   (Wi-Fi, cloud, VPN: the case static peers are for), a host's fifth process and later
   ones were never announced to, so two of them on different hosts never met. Measured
   here (tests/ros/test_multihost.py, six processes on each of two network namespaces,
-  multicast dropped): with Fast DDS's defaults the fifth and sixth of each host heard 9
-  of the 12; with this profile all heard all 12.
+  multicast between them dropped): with Fast DDS's defaults the fifth and sixth of each
+  host heard 10 of the 12 (their own host's six and the other's first four); with this
+  profile all heard all 12.
 
   Not under LOCALHOST: there rmw_fastrtps adds its own shared-memory and UDP transports
   to the ones a profile names (measured with one node: 4 shared-memory segments and 6 UDP

@@ -23,6 +23,7 @@ from typing import NoReturn
 from pursuit_sim.ros_interface import TEARDOWN_SECONDS
 
 from .cli_types import int_at_least, positive_number
+from .dds_profiles import PROFILE_VARIABLES, users_own_profile
 from .launch_processes import ProcessGroup
 from .options import parse_run_args
 from .params_file import group_timeouts, node_parameters, startup_timeout, write_params_file
@@ -110,7 +111,6 @@ LOCALHOST_REACH = 32  # participants rmw_fastrtps's LOCALHOST discovery range re
 # started at once on 2 cores starved Fast DDS's own threads (writers' liveliness lost and
 # back, a robot still not discovered after 155 s); one import at a time keeps them fed.
 START_PACE = 0.5
-PROFILE_VARIABLES = ("FASTDDS_DEFAULT_PROFILES_FILE", "FASTRTPS_DEFAULT_PROFILES_FILE")
 
 
 def discovery_environment(root: Path, participants: int) -> tuple[dict[str, str], str]:
@@ -120,17 +120,18 @@ def discovery_environment(root: Path, participants: int) -> tuple[dict[str, str]
     only to the first 32 participant indices of the host, so past 32 processes some never
     discover each other (``config/fastdds_localhost_many.xml`` says what that did). Such
     a graph gets that profile instead: the same localhost-only discovery, 120 indices.
-    A profile file of the user's own is left alone, with a warning."""
+    A profile file of the user's own (``dds_profiles``: anything but the stack's two) is
+    left alone, with a warning."""
     config = root / "src" / "pursuit_bringup" / "config"
-    if participants <= LOCALHOST_REACH or os.environ.get(
-            "ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST") != "LOCALHOST" or os.environ.get(
+    if participants <= LOCALHOST_REACH or (os.environ.get(
+            "ROS_AUTOMATIC_DISCOVERY_RANGE") or "LOCALHOST") != "LOCALHOST" or os.environ.get(
             "RMW_IMPLEMENTATION", "rmw_fastrtps_cpp") != "rmw_fastrtps_cpp":
         return {}, ""
-    current = os.environ.get(PROFILE_VARIABLES[0], "")
-    if current not in ("", str(config / "fastdds.xml")):
+    own = users_own_profile(os.environ)
+    if own is not None:
         return {}, (f"warning: {participants} participants on LOCALHOST discovery, which "
                     f"reaches {LOCALHOST_REACH}, and a Fast DDS profile of your own "
-                    f"({current}): some processes may never discover each other")
+                    f"({own}): some processes may never discover each other")
     profile = str(config / "fastdds_localhost_many.xml")
     return ({"ROS_AUTOMATIC_DISCOVERY_RANGE": "SYSTEM_DEFAULT",
              **{variable: profile for variable in PROFILE_VARIABLES}},
@@ -140,7 +141,8 @@ def discovery_environment(root: Path, participants: int) -> tuple[dict[str, str]
 
 def _environment() -> dict[str, str]:
     env = dict(os.environ)
-    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    if not env.get("ROS_AUTOMATIC_DISCOVERY_RANGE"):  # unset or empty: rcl would take SUBNET
+        env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["PYTHONUNBUFFERED"] = "1"
     return env
 

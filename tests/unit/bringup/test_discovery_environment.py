@@ -41,10 +41,21 @@ def test_unset_profile_variables_count_as_ours(localhost):
     assert discovery_environment(ROOT, 63)[0]["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SYSTEM_DEFAULT"
 
 
-def test_a_profile_of_the_users_own_is_left_alone_with_a_warning(localhost, tmp_path):
-    localhost.setenv("FASTDDS_DEFAULT_PROFILES_FILE", str(tmp_path / "mine.xml"))
+@pytest.mark.parametrize("variable", ["FASTDDS_DEFAULT_PROFILES_FILE",
+                                      "FASTRTPS_DEFAULT_PROFILES_FILE"])
+def test_a_profile_of_the_users_own_is_left_alone_with_a_warning(localhost, tmp_path,
+                                                                  variable):
+    """Either variable: Fast DDS 2.14 (Jazzy) reads FASTRTPS_..., 3.x FASTDDS_..."""
+    localhost.setenv(variable, str(tmp_path / "mine.xml"))
     changes, note = discovery_environment(ROOT, 63)
     assert changes == {} and note.startswith("warning:") and "mine.xml" in note
+
+
+def test_an_installed_copy_of_the_stacks_profile_counts_as_ours(localhost):
+    installed = "/opt/ws/install/pursuit_bringup/share/pursuit_bringup/config/fastdds.xml"
+    for variable in ("FASTDDS_DEFAULT_PROFILES_FILE", "FASTRTPS_DEFAULT_PROFILES_FILE"):
+        localhost.setenv(variable, installed)
+    assert discovery_environment(ROOT, 63)[0]["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SYSTEM_DEFAULT"
 
 
 @pytest.mark.parametrize("variable, value", [("ROS_AUTOMATIC_DISCOVERY_RANGE", "SUBNET"),

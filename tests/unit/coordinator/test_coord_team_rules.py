@@ -66,19 +66,24 @@ def test_paper_shaped_rules_equal_association_rules_to_the_last_bit(algorithm, m
 
 @pytest.mark.parametrize("algorithm", ["apriori", "fpgrowth"])
 def test_a_rule_exactly_at_min_confidence_is_kept_by_both_miners(algorithm, monkeypatch):
-    """Confidence 2/3 (not a binary fraction) at minconfidence 2/3: kept by both routes,
-    and dropped by both a hair above it."""
+    """15 of 20 is 0.75, but mlxtend's arithmetic, (15/22 * 22) / (20/22 * 22), gives
+    0.7499999999999999: at minconfidence 0.75 both routes keep the rule (the slack),
+    and both drop it a hair above."""
     monkeypatch.setattr(mining, "_TEAM_RULES", {})
     hit = frozenset({"a1", "b1", "c2", "d2", "e1", "f1"})
     miss = frozenset({"a1", "b1", "c1", "d1", "e1", "f1"})
-    transactions = [hit, miss, hit]
+    other = frozenset({"a2", "b2", "c1", "d1", "e2", "f2"})
+    transactions = [hit] * 15 + [miss] * 5 + [other] * 2
     rule = (frozenset({"a1", "b1", "e1"}), frozenset({"c2", "d2"}))
-    for conf, kept in ((2 / 3, True), (2 / 3 + 1e-6, False)):
+    for conf, kept in ((0.75, True), (0.75 + 1e-6, False)):
         got = mine_team_rules(transactions, 0.5, conf, algorithm, "former")
         want = mine_rules(transactions, 0.5, conf, algorithm, relevant_to_teams("former"),
                           columns_for_teams("former"))
         assert got == want
-        assert (rule in {(r.antecedent, r.consequent) for r in got}) is kept
+        found = {(r.antecedent, r.consequent): r.confidence for r in got}
+        assert (rule in found) is kept
+        if kept:
+            assert found[rule] < 0.75  # the case the slack is for
 
 
 def test_former_to_back_rules_refuses_itemsets_beyond_the_paper_columns():

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Sourced by env.sh and scripts/lib/load_env.sh: pursuit_fastdds_profile ROOT points Fast
+# DDS at the stack's profile for the discovery range in force, unless the shell names a
+# profile of its own. The same rule, for Python, is pursuit_bringup.dds_profiles.
+#
+#   LOCALHOST (the scripts' default)  config/fastdds.xml: writer heartbeats only, since
+#                                      rmw_fastrtps sets the transports there itself
+#   SUBNET, SYSTEM_DEFAULT, OFF        config/fastdds_subnet.xml: the same writers, and
+#                                      ROS_STATIC_PEERS reaching 32 processes a host
+#   FASTDDS_BUILTIN_TRANSPORTS set     config/fastdds.xml: the transports you chose stand
+#
+# "The stack's" is either file in any pursuit_bringup/config folder (this checkout, or an
+# install's share/), and the one chosen stays in that folder. Fast DDS 2.14 (Jazzy) reads
+# FASTRTPS_DEFAULT_PROFILES_FILE, 3.x FASTDDS_...: both are set, to the same file.
+# Decided at each start, so that a range exported after sourcing env.sh still counts.
+pursuit_fastdds_profile() {
+  local config="$1/src/pursuit_bringup/config" wanted=fastdds_subnet.xml variable current
+  if [ "${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}" = LOCALHOST ] \
+      || [ -n "${FASTDDS_BUILTIN_TRANSPORTS:-}" ]; then
+    wanted=fastdds.xml
+  fi
+  for variable in FASTRTPS_DEFAULT_PROFILES_FILE FASTDDS_DEFAULT_PROFILES_FILE; do
+    current=${!variable:-}
+    case "$current" in
+      "") ;;
+      */pursuit_bringup/config/fastdds.xml | */pursuit_bringup/config/fastdds_subnet.xml)
+        config=${current%/*} ;;
+      *) return 0 ;;  # a profile of the user's own: both variables left as they are
+    esac
+  done
+  export FASTRTPS_DEFAULT_PROFILES_FILE="$config/$wanted"
+  export FASTDDS_DEFAULT_PROFILES_FILE="$config/$wanted"
+}

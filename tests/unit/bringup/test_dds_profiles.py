@@ -1,0 +1,78 @@
+"""Which Fast DDS profile a start takes: scripts/lib/fastdds_profile.sh and
+pursuit_bringup.dds_profiles hold one rule, checked here against one table."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from pursuit_bringup.dds_profiles import (
+    PROFILE_VARIABLES,
+    is_stack_profile,
+    profile_changes,
+    users_own_profile,
+)
+
+pytestmark = pytest.mark.unit
+
+ROOT = Path(__file__).resolve().parents[3]
+CHECKOUT = "/ws/src/pursuit_bringup/config"
+INSTALLED = "/ws/install/pursuit_bringup/share/pursuit_bringup/config"
+
+# (range, builtin transports, FASTRTPS_..., FASTDDS_...) -> both variables afterwards
+CASES = [
+    (("LOCALHOST", "", "", ""), f"{CHECKOUT}/fastdds.xml"),
+    (("", "", "", ""), f"{CHECKOUT}/fastdds.xml"),  # the scripts' default
+    (("SUBNET", "", "", ""), f"{CHECKOUT}/fastdds_subnet.xml"),
+    (("OFF", "", "", ""), f"{CHECKOUT}/fastdds_subnet.xml"),
+    (("SYSTEM_DEFAULT", "", "", ""), f"{CHECKOUT}/fastdds_subnet.xml"),
+    (("SUBNET", "", f"{CHECKOUT}/fastdds.xml", f"{CHECKOUT}/fastdds.xml"),
+     f"{CHECKOUT}/fastdds_subnet.xml"),
+    (("LOCALHOST", "", f"{CHECKOUT}/fastdds_subnet.xml", ""), f"{CHECKOUT}/fastdds.xml"),
+    # an install's share/ copy stays in its folder
+    (("SUBNET", "", f"{INSTALLED}/fastdds.xml", ""), f"{INSTALLED}/fastdds_subnet.xml"),
+    (("SUBNET", "", "", f"{INSTALLED}/fastdds.xml"), f"{INSTALLED}/fastdds_subnet.xml"),
+    # the user's transports stand: no participant profile of ours over them
+    (("SUBNET", "UDPv4", "", ""), f"{CHECKOUT}/fastdds.xml"),
+    # a file of the user's own in either variable: both left alone (None)
+    (("SUBNET", "", "/mine.xml", ""), None),
+    (("LOCALHOST", "", f"{CHECKOUT}/fastdds.xml", "/mine.xml"), None),
+    (("SUBNET", "", "/etc/pursuit/fastdds_udp.xml", "/etc/pursuit/fastdds_udp.xml"), None),
+]
+
+
+def _env(case: tuple[str, str, str, str]) -> dict[str, str]:
+    names = ("ROS_AUTOMATIC_DISCOVERY_RANGE", "FASTDDS_BUILTIN_TRANSPORTS", *PROFILE_VARIABLES)
+    return {name: value for name, value in zip(names, case, strict=True) if value}
+
+
+@pytest.mark.parametrize("case, after", CASES)
+def test_python_rule(case, after):
+    env = _env(case)
+    changes = profile_changes("/ws/src/pursuit_bringup/config", env)
+    assert changes == ({} if after is None else {v: after for v in PROFILE_VARIABLES})
+
+
+@pytest.mark.parametrize("case, after", CASES)
+def test_shell_rule(case, after):
+    env = _env(case)
+    exports = "; ".join(f"export {k}={v}" for k, v in env.items()) or "true"
+    script = (f". {ROOT}/scripts/lib/fastdds_profile.sh; {exports}; "
+              "pursuit_fastdds_profile /ws; "
+              'echo "${FASTRTPS_DEFAULT_PROFILES_FILE:-}|${FASTDDS_DEFAULT_PROFILES_FILE:-}"')
+    result = subprocess.run(["env", "-i", "bash", "-uc", script], capture_output=True,
+                            text=True, timeout=30)
+    assert result.returncode == 0, result.stderr
+    before = (env.get(PROFILE_VARIABLES[0], ""), env.get(PROFILE_VARIABLES[1], ""))
+    want = before if after is None else (after, after)
+    assert result.stdout.strip() == "|".join(want)
+
+
+def test_what_counts_as_the_stacks_profile():
+    assert is_stack_profile(f"{INSTALLED}/fastdds_subnet.xml")
+    assert not is_stack_profile(f"{CHECKOUT}/fastdds_localhost_many.xml")
+    assert not is_stack_profile("/ws/docker/fastdds.xml")
+    assert users_own_profile({PROFILE_VARIABLES[1]: "/mine.xml"}) == "/mine.xml"
+    assert users_own_profile({PROFILE_VARIABLES[0]: f"{CHECKOUT}/fastdds.xml"}) is None
