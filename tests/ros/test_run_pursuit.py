@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import signal
 import subprocess
 import time
@@ -61,6 +62,12 @@ def test_run_pursuit_records_a_bag_and_matches_headless(tmp_path):
     assert len([s for s in states if not s.finished]) == summary["ticks"]
     assert states[-1].finished
     assert not (out.parent / "latest").exists()  # --out leaves runs/latest alone
+    middleware = json.loads((out / "middleware.json").read_text())
+    assert middleware["ROS_DOMAIN_ID"] == os.environ["ROS_DOMAIN_ID"]
+    assert middleware["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    assert middleware["FASTRTPS_DEFAULT_PROFILES_FILE"].endswith(
+        "pursuit_bringup/config/fastdds.xml")
+    assert middleware["ROS_STATIC_PEERS"] is None
 
 
 def test_ctrl_c_stops_every_process_and_closes_the_bag(tmp_path):
@@ -156,3 +163,4 @@ def test_beside_another_world_nothing_starts_and_nothing_is_kept(tmp_path, monke
     assert started == []
     assert "another pursuit's world publishes /pursuit/world_state" in capsys.readouterr().err
     assert not (out / "logs").exists() and not (out / "params.yaml").exists()
+    assert not (out / "middleware.json").exists()

@@ -54,3 +54,12 @@ def profile_changes(config: PurePosixPath | str, env: Mapping[str, str]) -> dict
             break
     path = f"{folder}/{wanted_profile(env)}"
     return {variable: path for variable in PROFILE_VARIABLES}
+
+
+MIDDLEWARE_VARIABLES = ("RMW_IMPLEMENTATION", "ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE",
+                        "ROS_STATIC_PEERS", *PROFILE_VARIABLES, "FASTDDS_BUILTIN_TRANSPORTS")
+
+
+def middleware_record(env: Mapping[str, str]) -> dict[str, str | None]:
+    """The variables that decide who a process meets and how (None where unset)."""
+    return {variable: env.get(variable) or None for variable in MIDDLEWARE_VARIABLES}

@@ -23,7 +23,7 @@ from typing import NoReturn
 from pursuit_sim.ros_interface import TEARDOWN_SECONDS
 
 from .cli_types import int_at_least, positive_number
-from .dds_profiles import PROFILE_VARIABLES, users_own_profile
+from .dds_profiles import PROFILE_VARIABLES, middleware_record, profile_changes, users_own_profile
 from .launch_processes import ProcessGroup
 from .options import parse_run_args
 from .params_file import group_timeouts, node_parameters, startup_timeout, write_params_file
@@ -139,12 +139,24 @@ def discovery_environment(root: Path, participants: int) -> tuple[dict[str, str]
             f"through {profile}")
 
 
-def _environment() -> dict[str, str]:
+def _environment(root: Path) -> dict[str, str]:
+    """The processes' environment: LOCALHOST unless a range is set, and the stack's
+    Fast DDS profile for it (``dds_profiles``, as the scripts choose it)."""
     env = dict(os.environ)
     if not env.get("ROS_AUTOMATIC_DISCOVERY_RANGE"):  # unset or empty: rcl would take SUBNET
         env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env.update(profile_changes(root / "src" / "pursuit_bringup" / "config", env))
     env["PYTHONUNBUFFERED"] = "1"
     return env
+
+
+MIDDLEWARE_FILE = "middleware.json"
+
+
+def _write_middleware(folder: Path, env: dict[str, str]) -> None:
+    """What DDS the run's processes were given (a run across hosts that does not meet
+    is read from here first); null where a variable is unset."""
+    (folder / MIDDLEWARE_FILE).write_text(json.dumps(middleware_record(env), indent=2) + "\n")
 
 
 class Interrupted(Exception):
@@ -173,7 +185,9 @@ def run(argv: list[str] | None = None) -> int:
     participants = processes + 1  # and the progress line's own node
     changes, note = discovery_environment(root, participants)
     os.environ.update(changes)  # before the progress line's node joins the graph
-    group = ProcessGroup(folder / "logs", _environment())
+    env = _environment(root)
+    _write_middleware(folder, env)
+    group = ProcessGroup(folder / "logs", env)
     previous = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
     progress = ProgressLine(config, sys.stdout, view=args.view)
     status, beside = 1, False
@@ -221,7 +235,7 @@ def _announce(config: RunConfig, folder: Path, note: str) -> None:
 def _refuse_beside_another(folder: Path, ours: bool) -> int:
     """Another pursuit's world is on this domain and nothing was started: take back what
     this run wrote (its parameters; the default run folder it made); exit status 2."""
-    for name in ("params.yaml", "config.json"):
+    for name in ("params.yaml", "config.json", MIDDLEWARE_FILE):
         (folder / name).unlink(missing_ok=True)
     for empty in (folder / "logs", folder) if ours else (folder / "logs",):
         try:

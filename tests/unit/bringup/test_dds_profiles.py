@@ -11,6 +11,7 @@ import pytest
 from pursuit_bringup.dds_profiles import (
     PROFILE_VARIABLES,
     is_stack_profile,
+    middleware_record,
     profile_changes,
     users_own_profile,
 )
@@ -76,3 +77,10 @@ def test_what_counts_as_the_stacks_profile():
     assert not is_stack_profile("/ws/docker/fastdds.xml")
     assert users_own_profile({PROFILE_VARIABLES[1]: "/mine.xml"}) == "/mine.xml"
     assert users_own_profile({PROFILE_VARIABLES[0]: f"{CHECKOUT}/fastdds.xml"}) is None
+
+
+def test_the_middleware_record_names_every_variable_and_null_for_unset_or_empty():
+    record = middleware_record({"ROS_DOMAIN_ID": "7", "ROS_STATIC_PEERS": "", "HOME": "/"})
+    assert record["ROS_DOMAIN_ID"] == "7"
+    assert record["ROS_STATIC_PEERS"] is None and "HOME" not in record
+    assert set(PROFILE_VARIABLES) <= set(record)
