@@ -17,7 +17,7 @@
 
   The writer profiles are those of src/pursuit_bringup/config/fastdds.xml (a 100 ms
   heartbeat, but for ROS's own bookkeeping topics: why is said there);
-  tests/test_static_install.py checks that both agree.
+  tests/test_static_fastdds.py checks that both agree.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

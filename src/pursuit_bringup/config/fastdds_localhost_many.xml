@@ -15,7 +15,7 @@
   This profile is what LOCALHOST sets, with the range raised to 120 (the most the RTPS
   port formula allows in one domain): shared memory for data, UDP on 127.0.0.1 only,
   unicast discovery to 127.0.0.1, no multicast. Discovery still never leaves the host.
-  The writer profiles are those of fastdds.xml (tests/test_static_install.py checks it).
+  The writer profiles are those of fastdds.xml (tests/test_static_fastdds.py checks it).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

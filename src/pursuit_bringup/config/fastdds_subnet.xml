@@ -6,7 +6,7 @@
   FASTRTPS_DEFAULT_PROFILES_FILE here instead of at fastdds.xml whenever the range is not
   LOCALHOST and FASTDDS_BUILTIN_TRANSPORTS is unset; the writer profiles are those of
   fastdds.xml (a 100 ms heartbeat, but for ROS's own bookkeeping topics: why is said
-  there), and tests/test_static_install.py checks that they agree.
+  there), and tests/test_static_fastdds.py checks that they agree.
 
   The participant profile is Fast DDS's own pair of transports, shared memory and UDPv4,
   with one change: maxInitialPeersRange 32 instead of 4. A peer of ROS_STATIC_PEERS is an
