@@ -184,8 +184,11 @@ def run(argv: list[str] | None = None) -> int:
     timeout = args.timeout or timeouts["startup"] + 0.2 * config.world.max_ticks
     participants = processes + 1  # and the progress line's own node
     changes, note = discovery_environment(root, participants)
-    os.environ.update(changes)  # before the progress line's node joins the graph
+    os.environ.update(changes)
     env = _environment(root)
+    # The progress line's own node, in this process, joins the graph as the others do.
+    os.environ.update({k: env[k] for k in ("ROS_AUTOMATIC_DISCOVERY_RANGE", *PROFILE_VARIABLES)
+                       if k in env})  # a profile of the user's own may name one variable
     _write_middleware(folder, env)
     group = ProcessGroup(folder / "logs", env)
     previous = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
