@@ -4,7 +4,7 @@ Why: under ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST rmw_fastrtps adds its own sha
 memory and UDP transports to any a profile names; a participant profile in
 config/fastdds.xml once opened a second set in every process (4 shared-memory segments
 and 6 UDP sockets for one node, 3 and 5 without). Each range's profile, the one the
-scripts pick (scripts/lib/load_env.sh), must leave the transports as they are without it.
+scripts pick (scripts/lib/fastdds_profile.sh), must leave the transports as they are without it.
 """
 
 from __future__ import annotations

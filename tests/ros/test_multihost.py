@@ -224,7 +224,8 @@ HEARING_SECONDS = 15.0  # after the last probe is up: five of Fast DDS's 3 s ann
 def _wait_for_line(group: ProcessGroup, member: Managed, line: str, timeout: float) -> None:
     end = time.monotonic() + timeout
     while time.monotonic() < end:
-        if member.log_path.is_file() and line in member.log_path.read_text().splitlines():
+        if member.log_path.is_file() and line in member.log_path.read_text(
+                errors="replace").splitlines():
             return
         if not member.running:
             break
@@ -261,8 +262,8 @@ def hear_each_other(folder: Path, profile: Path | None) -> dict[str, list[str]]:
         group.stop_all(grace=2.0)
     heard = {}
     for name in names:
-        lines = [ln for ln in (folder / "logs" / f"{name}.log").read_text().splitlines()
-                 if ln.startswith("{")]
+        log = (folder / "logs" / f"{name}.log").read_text(errors="replace")
+        lines = [ln for ln in log.splitlines() if ln.startswith("{")]
         assert lines, f"probe {name} printed nothing:\n" + group.last_lines(
             next(m for m in group.members if m.name == name), 20)
         heard[name] = json.loads(lines[-1])["heard"]

@@ -2,7 +2,7 @@
 <!--
   Fast DDS profile of the pursuit stack for discovery beyond one host
   (ROS_AUTOMATIC_DISCOVERY_RANGE SUBNET or SYSTEM_DEFAULT, with or without
-  ROS_STATIC_PEERS). The scripts (scripts/lib/fastdds_profile.sh) point
+  ROS_STATIC_PEERS; OFF takes it too, where it changes nothing: no discovery at all). The scripts (scripts/lib/fastdds_profile.sh) point
   FASTRTPS_DEFAULT_PROFILES_FILE here instead of at fastdds.xml whenever the range is not
   LOCALHOST and FASTDDS_BUILTIN_TRANSPORTS is unset; the writer profiles are those of
   fastdds.xml (a 100 ms heartbeat, but for ROS's own bookkeeping topics: why is said

@@ -120,17 +120,20 @@ def discovery_environment(root: Path, participants: int) -> tuple[dict[str, str]
     only to the first 32 participant indices of the host, so past 32 processes some never
     discover each other (``config/fastdds_localhost_many.xml`` says what that did). Such
     a graph gets that profile instead: the same localhost-only discovery, 120 indices.
-    A profile file of the user's own (``dds_profiles``: anything but the stack's two) is
-    left alone, with a warning."""
+    A profile file of the user's own (``dds_profiles``: anything but the stack's two), or
+    transports of their choosing (FASTDDS_BUILTIN_TRANSPORTS), is left alone, with a
+    warning."""
     config = root / "src" / "pursuit_bringup" / "config"
     if participants <= LOCALHOST_REACH or (os.environ.get(
             "ROS_AUTOMATIC_DISCOVERY_RANGE") or "LOCALHOST") != "LOCALHOST" or os.environ.get(
             "RMW_IMPLEMENTATION", "rmw_fastrtps_cpp") != "rmw_fastrtps_cpp":
         return {}, ""
     own = users_own_profile(os.environ)
-    if own is not None:
+    if own is None and os.environ.get("FASTDDS_BUILTIN_TRANSPORTS"):
+        own = f"FASTDDS_BUILTIN_TRANSPORTS={os.environ['FASTDDS_BUILTIN_TRANSPORTS']}"
+    if own is not None:  # the profile would replace the user's transports
         return {}, (f"warning: {participants} participants on LOCALHOST discovery, which "
-                    f"reaches {LOCALHOST_REACH}, and a Fast DDS profile of your own "
+                    f"reaches {LOCALHOST_REACH}, and a Fast DDS setting of your own "
                     f"({own}): some processes may never discover each other")
     profile = str(config / "fastdds_localhost_many.xml")
     return ({"ROS_AUTOMATIC_DISCOVERY_RANGE": "SYSTEM_DEFAULT",
@@ -139,15 +142,33 @@ def discovery_environment(root: Path, participants: int) -> tuple[dict[str, str]
             f"through {profile}")
 
 
-def _environment(root: Path) -> dict[str, str]:
-    """The processes' environment: LOCALHOST unless a range is set, and the stack's
-    Fast DDS profile for it (``dds_profiles``, as the scripts choose it)."""
-    env = dict(os.environ)
+DISCOVERY_KEYS = ("ROS_AUTOMATIC_DISCOVERY_RANGE", *PROFILE_VARIABLES)
+
+
+def _environment(root: Path, changes: dict[str, str] | None = None) -> dict[str, str]:
+    """The processes' environment: ``changes`` (``discovery_environment``'s) over this
+    one, LOCALHOST unless a range is set, and the stack's Fast DDS profile for it
+    (``dds_profiles``, as the scripts choose it)."""
+    env = {**os.environ, **(changes or {})}
     if not env.get("ROS_AUTOMATIC_DISCOVERY_RANGE"):  # unset or empty: rcl would take SUBNET
         env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env.update(profile_changes(root / "src" / "pursuit_bringup" / "config", env))
     env["PYTHONUNBUFFERED"] = "1"
     return env
+
+
+def _set_environ(values: dict[str, str]):
+    """Set ``values`` in os.environ; returns what puts the old values back."""
+    old = {k: os.environ.get(k) for k in values}
+    os.environ.update(values)
+
+    def restore() -> None:
+        for key, value in old.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
+    return restore
 
 
 MIDDLEWARE_FILE = "middleware.json"
@@ -184,11 +205,10 @@ def run(argv: list[str] | None = None) -> int:
     timeout = args.timeout or timeouts["startup"] + 0.2 * config.world.max_ticks
     participants = processes + 1  # and the progress line's own node
     changes, note = discovery_environment(root, participants)
-    os.environ.update(changes)
-    env = _environment(root)
-    # The progress line's own node, in this process, joins the graph as the others do.
-    os.environ.update({k: env[k] for k in ("ROS_AUTOMATIC_DISCOVERY_RANGE", *PROFILE_VARIABLES)
-                       if k in env})  # a profile of the user's own may name one variable
+    env = _environment(root, changes)
+    # The progress line's own node, in this process, joins the graph as the others do
+    # (until run() returns: a caller in the same process gets its environment back).
+    restore = _set_environ({k: env[k] for k in DISCOVERY_KEYS if k in env})
     _write_middleware(folder, env)
     group = ProcessGroup(folder / "logs", env)
     previous = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
@@ -213,6 +233,7 @@ def run(argv: list[str] | None = None) -> int:
         closed = _stop_everything(group, progress)
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+        restore()
     if beside:
         status = _refuse_beside_another(folder, ours=args.out is None)
     else:

@@ -22,7 +22,8 @@ ROOT = Path(__file__).resolve().parents[3]
 CHECKOUT = "/ws/src/pursuit_bringup/config"
 INSTALLED = "/ws/install/pursuit_bringup/share/pursuit_bringup/config"
 
-# (range, builtin transports, FASTRTPS_..., FASTDDS_...) -> both variables afterwards
+# (range, builtin transports, FASTRTPS_..., FASTDDS_...) -> (FASTRTPS_..., FASTDDS_...)
+# afterwards; a single string: both variables
 CASES = [
     (("LOCALHOST", "", "", ""), f"{CHECKOUT}/fastdds.xml"),
     (("", "", "", ""), f"{CHECKOUT}/fastdds.xml"),  # the scripts' default
@@ -32,15 +33,24 @@ CASES = [
     (("SUBNET", "", f"{CHECKOUT}/fastdds.xml", f"{CHECKOUT}/fastdds.xml"),
      f"{CHECKOUT}/fastdds_subnet.xml"),
     (("LOCALHOST", "", f"{CHECKOUT}/fastdds_subnet.xml", ""), f"{CHECKOUT}/fastdds.xml"),
-    # an install's share/ copy stays in its folder
+    # an install's share/ copy stays in its folder; the first variable's folder wins
     (("SUBNET", "", f"{INSTALLED}/fastdds.xml", ""), f"{INSTALLED}/fastdds_subnet.xml"),
     (("SUBNET", "", "", f"{INSTALLED}/fastdds.xml"), f"{INSTALLED}/fastdds_subnet.xml"),
+    (("SUBNET", "", f"{INSTALLED}/fastdds.xml", f"{CHECKOUT}/fastdds.xml"),
+     f"{INSTALLED}/fastdds_subnet.xml"),
     # the user's transports stand: no participant profile of ours over them
     (("SUBNET", "UDPv4", "", ""), f"{CHECKOUT}/fastdds.xml"),
-    # a file of the user's own in either variable: both left alone (None)
-    (("SUBNET", "", "/mine.xml", ""), None),
-    (("LOCALHOST", "", f"{CHECKOUT}/fastdds.xml", "/mine.xml"), None),
-    (("SUBNET", "", "/etc/pursuit/fastdds_udp.xml", "/etc/pursuit/fastdds_udp.xml"), None),
+    # a file of the user's own: kept, and copied into an empty variable
+    (("SUBNET", "", "/mine.xml", ""), "/mine.xml"),
+    (("LOCALHOST", "", "", "/mine.xml"), "/mine.xml"),
+    (("LOCALHOST", "", f"{CHECKOUT}/fastdds.xml", "/mine.xml"),
+     (f"{CHECKOUT}/fastdds.xml", "/mine.xml")),
+    (("SUBNET", "", "/etc/pursuit/fastdds_udp.xml", "/etc/pursuit/fastdds_udp.xml"),
+     "/etc/pursuit/fastdds_udp.xml"),
+    # spelled otherwise: not the stack's pattern, so the user's own on both sides
+    (("SUBNET", "", f"{CHECKOUT}//fastdds.xml", ""), f"{CHECKOUT}//fastdds.xml"),
+    (("SUBNET", "", "pursuit_bringup/config/fastdds.xml", ""),
+     "pursuit_bringup/config/fastdds.xml"),
 ]
 
 
@@ -49,11 +59,15 @@ def _env(case: tuple[str, str, str, str]) -> dict[str, str]:
     return {name: value for name, value in zip(names, case, strict=True) if value}
 
 
+def _expected(after: str | tuple[str, str]) -> tuple[str, str]:
+    return (after, after) if isinstance(after, str) else after
+
+
 @pytest.mark.parametrize("case, after", CASES)
 def test_python_rule(case, after):
     env = _env(case)
-    changes = profile_changes("/ws/src/pursuit_bringup/config", env)
-    assert changes == ({} if after is None else {v: after for v in PROFILE_VARIABLES})
+    env.update(profile_changes("/ws/src/pursuit_bringup/config", env))
+    assert tuple(env.get(v, "") for v in PROFILE_VARIABLES) == _expected(after)
 
 
 @pytest.mark.parametrize("case, after", CASES)
@@ -66,9 +80,7 @@ def test_shell_rule(case, after):
     result = subprocess.run(["env", "-i", "bash", "-uc", script], capture_output=True,
                             text=True, timeout=30)
     assert result.returncode == 0, result.stderr
-    before = (env.get(PROFILE_VARIABLES[0], ""), env.get(PROFILE_VARIABLES[1], ""))
-    want = before if after is None else (after, after)
-    assert result.stdout.strip() == "|".join(want)
+    assert result.stdout.strip() == "|".join(_expected(after))
 
 
 def test_what_counts_as_the_stacks_profile():

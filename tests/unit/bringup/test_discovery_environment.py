@@ -1,12 +1,19 @@
-"""run_pursuit.sh's discovery settings for graphs past LOCALHOST's reach (32 processes)."""
+"""run_pursuit.sh's discovery settings: graphs past LOCALHOST's reach (32 processes), and
+the range and Fast DDS profile its processes are given."""
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
 
-from pursuit_bringup.launch_pursuit import LOCALHOST_REACH, discovery_environment
+from pursuit_bringup.launch_pursuit import (
+    LOCALHOST_REACH,
+    _environment,
+    _set_environ,
+    discovery_environment,
+)
 
 pytestmark = pytest.mark.unit
 
@@ -63,3 +70,47 @@ def test_an_installed_copy_of_the_stacks_profile_counts_as_ours(localhost):
 def test_other_ranges_and_middlewares_are_left_alone(localhost, variable, value):
     localhost.setenv(variable, value)
     assert discovery_environment(ROOT, 63) == ({}, "")
+
+
+def test_builtin_transports_of_the_users_own_are_left_alone_with_a_warning(localhost):
+    """fastdds_localhost_many.xml names its transports: it would replace the user's."""
+    localhost.setenv("FASTDDS_BUILTIN_TRANSPORTS", "UDPv4")
+    changes, note = discovery_environment(ROOT, 63)
+    assert changes == {} and note.startswith("warning:") and "UDPv4" in note
+
+
+@pytest.mark.parametrize("given, range_, profile", [
+    ("SUBNET", "SUBNET", "fastdds_subnet.xml"),
+    ("", "LOCALHOST", "fastdds.xml"),  # empty: rcl would take SUBNET
+    ("LOCALHOST", "LOCALHOST", "fastdds.xml")])
+def test_the_processes_environment_takes_the_ranges_profile(localhost, given, range_,
+                                                           profile):
+    localhost.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", given)
+    env = _environment(ROOT)
+    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == range_
+    assert env["FASTRTPS_DEFAULT_PROFILES_FILE"] == str(CONFIG / profile)
+    assert env["FASTDDS_DEFAULT_PROFILES_FILE"] == str(CONFIG / profile)
+
+
+def test_the_processes_environment_keeps_the_large_graph_switch(localhost):
+    changes, _ = discovery_environment(ROOT, 63)
+    env = _environment(ROOT, changes)
+    assert {k: env[k] for k in changes} == changes
+
+
+def test_a_users_profile_in_one_variable_reaches_both(localhost, tmp_path):
+    """Jazzy's Fast DDS reads FASTRTPS_...: a file named in FASTDDS_... alone would be
+    no profile at all."""
+    localhost.delenv("FASTRTPS_DEFAULT_PROFILES_FILE")
+    localhost.setenv("FASTDDS_DEFAULT_PROFILES_FILE", str(tmp_path / "mine.xml"))
+    env = _environment(ROOT)
+    assert env["FASTRTPS_DEFAULT_PROFILES_FILE"] == str(tmp_path / "mine.xml")
+
+
+def test_set_environ_puts_the_old_values_back(monkeypatch):
+    monkeypatch.setenv("PURSUIT_TEST_KEPT", "before")
+    monkeypatch.delenv("PURSUIT_TEST_NEW", raising=False)
+    restore = _set_environ({"PURSUIT_TEST_KEPT": "during", "PURSUIT_TEST_NEW": "x"})
+    assert os.environ["PURSUIT_TEST_KEPT"] == "during" and os.environ["PURSUIT_TEST_NEW"] == "x"
+    restore()
+    assert os.environ["PURSUIT_TEST_KEPT"] == "before" and "PURSUIT_TEST_NEW" not in os.environ
