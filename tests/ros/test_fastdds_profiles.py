@@ -17,21 +17,22 @@ from pathlib import Path
 
 import pytest
 
+from pursuit_bringup.dds_profiles import PROFILE_VARIABLES
+
 pytestmark = pytest.mark.ros
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = ROOT / "src" / "pursuit_bringup" / "config"
 PROBE = ROOT / "docker" / "transport_probe.py"
-VARIABLES = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE")
 
 
 def transports(discovery_range: str, profile: Path | None) -> tuple[int, int]:
     """(shared-memory segments, UDP sockets) of a one-node process."""
     env = {k: v for k, v in os.environ.items()
-           if k not in VARIABLES and k != "FASTDDS_BUILTIN_TRANSPORTS"}
+           if k not in PROFILE_VARIABLES and k != "FASTDDS_BUILTIN_TRANSPORTS"}
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = discovery_range
     if profile is not None:
-        env.update({variable: str(profile) for variable in VARIABLES})
+        env.update({variable: str(profile) for variable in PROFILE_VARIABLES})
     result = subprocess.run([sys.executable, str(PROBE), "--json"], env=env,
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import pytest
 
+from pursuit_bringup.dds_profiles import PROFILE_VARIABLES
 from pursuit_bringup.episode import run_headless
 from pursuit_bringup.launch_processes import Managed, ProcessGroup
 from pursuit_bringup.launch_pursuit import _commands
@@ -238,7 +239,7 @@ def hear_each_other(folder: Path, profile: Path | None) -> dict[str, list[str]]:
     probe name -> the probes it heard, all asked at once, HEARING_SECONDS after the last
     one is up (so that a loaded machine's slow start shortens nobody's time)."""
     env = environment()
-    for key in ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE"):
+    for key in PROFILE_VARIABLES:
         env.pop(key, None)
         if profile is not None:
             env[key] = str(profile)

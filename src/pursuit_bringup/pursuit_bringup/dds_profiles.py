@@ -38,9 +38,15 @@ def users_own_profile(env: Mapping[str, str]) -> str | None:
     return None
 
 
+def discovery_range(env: Mapping[str, str]) -> str:
+    """The environment's discovery range as the stack runs it: unset or empty is
+    LOCALHOST (the scripts' default; rcl's own would be SUBNET)."""
+    return env.get("ROS_AUTOMATIC_DISCOVERY_RANGE") or "LOCALHOST"
+
+
 def wanted_profile(env: Mapping[str, str]) -> str:
     """The stack's profile file name for the environment's discovery range."""
-    localhost = (env.get("ROS_AUTOMATIC_DISCOVERY_RANGE") or "LOCALHOST") == "LOCALHOST"
+    localhost = discovery_range(env) == "LOCALHOST"
     return LOCALHOST_PROFILE if localhost or env.get("FASTDDS_BUILTIN_TRANSPORTS") \
         else SUBNET_PROFILE
 

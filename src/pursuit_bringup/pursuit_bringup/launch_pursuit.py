@@ -23,7 +23,13 @@ from typing import NoReturn
 from pursuit_sim.ros_interface import TEARDOWN_SECONDS
 
 from .cli_types import int_at_least, positive_number
-from .dds_profiles import PROFILE_VARIABLES, middleware_record, profile_changes, users_own_profile
+from .dds_profiles import (
+    PROFILE_VARIABLES,
+    discovery_range,
+    middleware_record,
+    profile_changes,
+    users_own_profile,
+)
 from .launch_processes import ProcessGroup
 from .options import parse_run_args
 from .params_file import group_timeouts, node_parameters, startup_timeout, write_params_file
@@ -124,9 +130,8 @@ def discovery_environment(root: Path, participants: int) -> tuple[dict[str, str]
     transports of their choosing (FASTDDS_BUILTIN_TRANSPORTS), is left alone, with a
     warning."""
     config = root / "src" / "pursuit_bringup" / "config"
-    if participants <= LOCALHOST_REACH or (os.environ.get(
-            "ROS_AUTOMATIC_DISCOVERY_RANGE") or "LOCALHOST") != "LOCALHOST" or os.environ.get(
-            "RMW_IMPLEMENTATION", "rmw_fastrtps_cpp") != "rmw_fastrtps_cpp":
+    if participants <= LOCALHOST_REACH or discovery_range(os.environ) != "LOCALHOST" \
+            or os.environ.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp") != "rmw_fastrtps_cpp":
         return {}, ""
     own = users_own_profile(os.environ)
     if own is None and os.environ.get("FASTDDS_BUILTIN_TRANSPORTS"):
@@ -150,8 +155,7 @@ def _environment(root: Path, changes: dict[str, str] | None = None) -> dict[str,
     one, LOCALHOST unless a range is set, and the stack's Fast DDS profile for it
     (``dds_profiles``, as the scripts choose it)."""
     env = {**os.environ, **(changes or {})}
-    if not env.get("ROS_AUTOMATIC_DISCOVERY_RANGE"):  # unset or empty: rcl would take SUBNET
-        env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = discovery_range(env)
     env.update(profile_changes(root / "src" / "pursuit_bringup" / "config", env))
     env["PYTHONUNBUFFERED"] = "1"
     return env

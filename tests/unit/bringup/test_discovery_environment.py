@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from pursuit_bringup.dds_profiles import PROFILE_VARIABLES
 from pursuit_bringup.launch_pursuit import (
     LOCALHOST_REACH,
     _environment,
@@ -25,7 +26,7 @@ CONFIG = ROOT / "src" / "pursuit_bringup" / "config"
 def localhost(monkeypatch):
     monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     monkeypatch.setenv("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
-    for variable in ("FASTDDS_DEFAULT_PROFILES_FILE", "FASTRTPS_DEFAULT_PROFILES_FILE"):
+    for variable in PROFILE_VARIABLES:
         monkeypatch.setenv(variable, str(CONFIG / "fastdds.xml"))
     return monkeypatch
 
@@ -60,7 +61,7 @@ def test_a_profile_of_the_users_own_is_left_alone_with_a_warning(localhost, tmp_
 
 def test_an_installed_copy_of_the_stacks_profile_counts_as_ours(localhost):
     installed = "/opt/ws/install/pursuit_bringup/share/pursuit_bringup/config/fastdds.xml"
-    for variable in ("FASTDDS_DEFAULT_PROFILES_FILE", "FASTRTPS_DEFAULT_PROFILES_FILE"):
+    for variable in PROFILE_VARIABLES:
         localhost.setenv(variable, installed)
     assert discovery_environment(ROOT, 63)[0]["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SYSTEM_DEFAULT"
 
