@@ -2,7 +2,28 @@
 # Re-resolve requirements/requirements.in into the exact pins of requirements/lock.txt,
 # in a throw-away venv, so the lock always describes a venv that was really installed.
 set -euo pipefail
+usage() {
+  cat <<'USAGE'
+usage: scripts/lock_requirements.sh [--check]
+
+Re-resolves requirements/requirements.in against the package index in a throw-away
+venv and rewrites requirements/lock.txt with the exact versions installed (newer
+releases on the index move the pins). --check resolves the same way but only prints
+what would change, leaving the lock alone (exit 1 if anything would).
+USAGE
+}
+check=false
+case "${1-}" in
+  "") ;;
+  --check) check=true ;;
+  -h|--help) usage; exit 0 ;;
+  *) echo "lock_requirements.sh: unknown argument '$1' (allowed: --check, --help)" >&2; exit 2 ;;
+esac
+if [ "$#" -gt 1 ]; then
+  echo "lock_requirements.sh: one argument at most (allowed: --check, --help)" >&2; exit 2
+fi
 here=$(cd "$(dirname "$0")/.." && pwd)
+lock="$here/requirements/lock.txt"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 python3.11 -m venv "$tmp/venv"
@@ -22,5 +43,13 @@ pins = {
 }
 print("\n".join(sorted(pins, key=str.lower)))
 PY
-} > "$here/requirements/lock.txt"
-echo "wrote requirements/lock.txt ($(grep -vc '^#' "$here/requirements/lock.txt") pins)"
+} > "$tmp/lock.txt"  # complete before it replaces the lock: a failure leaves the old one
+changes=$(diff <(grep -v '^#' "$lock" 2>/dev/null || true) <(grep -v '^#' "$tmp/lock.txt") \
+  | grep '^[<>]' || true)
+if $check; then
+  if [ -z "$changes" ]; then echo "requirements/lock.txt is up to date"; exit 0; fi
+  echo "requirements/lock.txt would change (< now, > resolved):"; echo "$changes"; exit 1
+fi
+mv "$tmp/lock.txt" "$lock"
+echo "wrote requirements/lock.txt ($(grep -vc '^#' "$lock") pins;" \
+  "$(printf '%s\n' "$changes" | grep -c '^>' || true) new or moved)"

@@ -294,9 +294,9 @@ class Grid:
     def diameter(self) -> int:
         """The longest shortest path between two connected free cells (0 if none).
 
-        Small maps read the table; large ones run one bit-parallel BFS from every free
-        cell at once (``eccentricity.bitset_eccentricity``), seconds instead of a minute at
-        128 x 128.
+        Small maps read the table; large ones run bit-parallel BFSs from the free cells,
+        256 at a time (``eccentricity.bitset_eccentricity``): about 2 s at 128 x 128 here,
+        19 s at 200 x 200 (the work grows with the cells squared).
         """
         free = self.free_cells
         if free.size == 0:

@@ -52,6 +52,8 @@ def test_rows_table_and_diameter_match_the_undirected_reference(seed, width, hei
     expected = _reference_diameter(grid, table)
     assert grid.diameter == expected
     assert bitset_eccentricity(moves, grid.free_cells, grid.n_cells) == expected
+    # Passes of 64 sources: most of these maps take several, whose largest depth wins.
+    assert bitset_eccentricity(moves, grid.free_cells, grid.n_cells, chunk_words=1) == expected
 
 
 def test_a_large_map_uses_rows_on_demand_within_the_budget(monkeypatch):
