@@ -11,6 +11,7 @@ import json
 import sys
 from pathlib import Path
 
+from pursuit_sim.atomic_file import unwritable
 from pursuit_sim.summary import write_summary
 
 from .episode import HeadlessEpisode
@@ -51,7 +52,7 @@ def _bad_out(out: str | None) -> str | None:
     held = [name for name in OUTPUTS if (folder / name).exists()]
     if held:
         return f"{out} already holds {', '.join(held)} (a run never overwrites one)"
-    return None
+    return unwritable(folder)
 
 
 def main(argv: list[str] | None = None) -> int:

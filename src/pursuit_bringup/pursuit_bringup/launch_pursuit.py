@@ -20,6 +20,7 @@ from datetime import datetime
 from pathlib import Path
 from typing import NoReturn
 
+from pursuit_sim.atomic_file import unwritable
 from pursuit_sim.ros_interface import TEARDOWN_SECONDS
 
 from .cli_types import int_at_least, positive_number
@@ -72,7 +73,9 @@ def _run_folder(root: Path, out: str | None) -> Path:
         while folder.exists():
             folder = root / "runs" / f"{stamp}-{suffix}"
             suffix += 1
-    folder.mkdir(parents=True, exist_ok=True)
+    refused = unwritable(folder)
+    if refused:
+        _refuse(f"--out: {refused}")
     return folder
 
 

@@ -24,6 +24,7 @@ from .run_config import MOTIONS, RUN_DEFAULT_MOTION, RunConfig
 
 # World/run field -> the option that sets it, so a validation error names the option.
 OPTION_OF_FIELD = {
+    "n_predators + n_evaders": "--predators + --evaders", "width x height": "--width x --height",
     "width": "--width", "height": "--height", "topology": "--topology",
     "obstacle_ratio": "--obstacle-ratio", "n_predators": "--predators",
     "n_evaders": "--evaders", "evader_types": "--evader-types",

@@ -15,6 +15,7 @@ from dataclasses import fields
 from pathlib import Path
 
 from pursuit_predator.qlearning.config import LEARNERS, Schedule
+from pursuit_sim.atomic_file import unwritable
 
 from .csv_rows import write_rows_csv
 from .learning_curve import plot_curve
@@ -62,6 +63,10 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     if out.is_dir():
         print(f"{prog}: --out: {out} is a directory; give a file name", file=sys.stderr)
+        return 2
+    refused = unwritable(out.parent)  # before the training, whose result would be lost
+    if refused:
+        print(f"{prog}: --out: {refused}", file=sys.stderr)
         return 2
     learner = args.motion
     args.motion = "greedy"  # the base run config; train() sets the learner

@@ -36,3 +36,16 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
             pass
         raise
     return path
+
+
+def unwritable(folder: str | os.PathLike) -> str | None:
+    """Why nothing can be written into ``folder`` (made if missing), or None: asked
+    before long work whose results go there, so that they are not lost at the end."""
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as error:
+        return f"cannot write into {folder} ({error.strerror or error})"
+    return None

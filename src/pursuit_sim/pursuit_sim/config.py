@@ -19,6 +19,13 @@ EVADER_POLICIES = ("intelligent", "random")
 EVADER_TYPES = (1, 2, 3, 4)
 MAX_OBSTACLE_RATIO = 0.6
 MAX_SEED = 2**63 - 1  # the ROS runner passes the seed as an int64 parameter
+# The largest map: its diameter (for Cab) is a BFS from every free cell, about 2 s at
+# 128 x 128 here and growing with the cells squared (about a minute at 256 x 256), in
+# every robot process of a ROS run.
+MAX_CELLS = 256 * 256
+# The sight table every process holds: one set of visible cells per cell. 2^22 entries
+# are some 400 MB to build (16.5 million, a radius of 18 at 128 x 128, took 1.5 GB).
+MAX_SIGHT_ENTRIES = 2**22
 
 
 @dataclass(frozen=True)
@@ -90,6 +97,9 @@ class WorldConfig:
         """Raise ValueError (one line: parameter and allowed range); return self if ok."""
         _check_int("width", self.width, 3)
         _check_int("height", self.height, 3)
+        if self.n_cells > MAX_CELLS:
+            _fail(f"width x height must be <= {MAX_CELLS} cells (256 x 256; the set-up grows "
+                  f"with the cells squared), got {self.width} x {self.height} = {self.n_cells}")
         if self.topology not in TOPOLOGIES:
             _fail(f"topology must be one of {', '.join(TOPOLOGIES)}, got {self.topology!r}")
         _check_real("obstacle_ratio", self.obstacle_ratio, 0.0, MAX_OBSTACLE_RATIO)
@@ -98,6 +108,7 @@ class WorldConfig:
         self._validate_agents_fit()
         self._validate_types()
         _check_positive("radius", self.radius)
+        self._validate_radius_fits()
         if not isinstance(self.sight_through_obstacles, bool):
             _fail(f"sight_through_obstacles must be true or false, got "
                   f"{self.sight_through_obstacles!r}")
@@ -122,6 +133,25 @@ class WorldConfig:
             _fail(f"n_predators + n_evaders must be <= {free} free cells "
                   f"({self.width} x {self.height}, obstacle_ratio {self.obstacle_ratio}), "
                   f"got {agents}")
+
+    def _validate_radius_fits(self) -> None:
+        """The sight table (every cell's disc of offsets, then its visible cells) must fit
+        its budget: a huge radius would otherwise exhaust the memory while it is built."""
+        if _sight_entries(self.n_cells, self.radius) <= MAX_SIGHT_ENTRIES:
+            return
+        low, high = 0, _RADIUS_SCAN  # the largest integer radius within the budget
+        while low < high:
+            mid = (low + high + 1) // 2
+            low, high = (mid, high) if _sight_entries(self.n_cells, mid) <= MAX_SIGHT_ENTRIES \
+                else (low, mid - 1)
+        if self.topology == "torus":
+            whole = math.hypot(self.width // 2, self.height // 2)
+        else:
+            whole = math.hypot(self.width - 1, self.height - 1)
+        seen = f"; {math.ceil(whole * 100) / 100:g} already sees the whole map" if whole <= low \
+            else ""
+        _fail(f"radius must be <= {low} on a {self.width} x {self.height} map (its sight table "
+              f"would pass {MAX_SIGHT_ENTRIES} entries{seen}), got {self.radius!r}")
 
     def _validate_types(self) -> None:
         types = self.evader_types
@@ -151,6 +181,24 @@ def _is_int(value: Any) -> bool:
 def _is_real(value: Any) -> bool:
     return (isinstance(value, (int, float)) and not isinstance(value, bool)
             and math.isfinite(value))
+
+
+_RADIUS_SCAN = 4096  # past this radius every map's table is over budget (4096^2 > 2^22)
+
+
+def _sight_entries(n_cells: int, radius: float) -> float:
+    """The entries of the sight table's build: every cell's disc of offsets."""
+    if radius > _RADIUS_SCAN:
+        return math.inf
+    return n_cells * _disc_size(radius)
+
+
+def _disc_size(radius: float) -> int:
+    """``len(disc_offsets(radius))`` without building it: the integer points of the disc,
+    column by column."""
+    r = math.floor(radius)
+    limit = radius * radius + 1e-9
+    return sum(2 * math.isqrt(math.floor(limit - dx * dx)) + 1 for dx in range(-r, r + 1))
 
 
 def _check_int(name: str, value: Any, low: int) -> None:

@@ -157,11 +157,7 @@ class Grid:
 
     def sight_offsets(self, radius: float) -> np.ndarray:
         """Integer (dx, dy) pairs with dx^2 + dy^2 <= radius^2, the perceptive disc."""
-        r = int(np.floor(radius))
-        span = np.arange(-r, r + 1)
-        dx, dy = np.meshgrid(span, span, indexing="xy")
-        inside = dx * dx + dy * dy <= radius * radius + 1e-9
-        return np.stack([dx[inside], dy[inside]], axis=1)
+        return disc_offsets(radius)
 
     def cells_within(self, cell: int, radius: float) -> np.ndarray:
         """Cells (free or not) within Euclidean ``radius`` of ``cell``; torus-aware."""
@@ -354,6 +350,15 @@ class Grid:
             if row[target] < best:
                 best_action, best = action, row[target]
         return best_action
+
+
+def disc_offsets(radius: float) -> np.ndarray:
+    """Integer (dx, dy) pairs with dx^2 + dy^2 <= radius^2 (``Grid.sight_offsets``)."""
+    r = int(np.floor(radius))
+    span = np.arange(-r, r + 1)
+    dx, dy = np.meshgrid(span, span, indexing="xy")
+    inside = dx * dx + dy * dy <= radius * radius + 1e-9
+    return np.stack([dx[inside], dy[inside]], axis=1)
 
 
 def tree_length(tree: Sequence[int], source: int, cell: int) -> int:

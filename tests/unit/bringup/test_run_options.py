@@ -25,6 +25,9 @@ pytestmark = pytest.mark.unit
     (["--seed", str(2**63)], "--seed: seed must be an integer <= 9223372036854775807"),
     (["--motion", "greedy", "--policy", "p.json.gz"],
      "--policy: only a Q-learning motion (joint, factored) uses a policy"),
+    (["--evaders", "2000"], "--predators + --evaders: n_predators + n_evaders must be <= 810"),
+    (["--radius", "1000"], "--radius: radius must be <= 38 on a 36 x 25 map"),
+    (["--width", "1000", "--height", "1000"], "--width x --height: width x height must be <="),
 ])
 def test_a_bad_value_is_one_line_naming_its_option(argv, message, capsys):
     with pytest.raises(SystemExit) as stop:
@@ -48,3 +51,11 @@ def test_an_out_holding_an_earlier_run_is_refused_before_the_run(tmp_path, capsy
     assert "already holds summary.json (a run never overwrites one)" in \
         capsys.readouterr().err
     assert (tmp_path / "summary.json").read_text() == '{"mine": true}\n'
+
+
+def test_an_out_that_cannot_be_written_is_refused_before_the_run(tmp_path, capsys):
+    (tmp_path / "a_file").write_text("")
+    assert headless.main(["--out", str(tmp_path / "a_file" / "run")]) == 2
+    err = capsys.readouterr().err
+    assert err == f"experiment.sh run: --out: cannot write into {tmp_path}/a_file/run " \
+        "(Not a directory)\n"

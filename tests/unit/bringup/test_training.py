@@ -66,6 +66,8 @@ def test_the_cli_writes_policy_curve_and_figure(tmp_path, capsys):
     (["--motion", "joint", "--out", "x", "--policy", "p.json.gz"], "unrecognized arguments"),
     (["--motion", "joint", "--out", "x", "--learn-online"], "unrecognized arguments"),
     (["--motion", "joint", "--out", "x", "--seed", str(2**63)], "--seed: seed must be"),
+    (["--motion", "joint", "--out", "/proc/none/p.json.gz"],
+     "--out: cannot write into /proc/none (No such file or directory)"),
 ])
 def test_bad_arguments_are_one_line(argv, message, capsys):
     try:

@@ -7,7 +7,7 @@ import os
 
 import pytest
 
-from pursuit_sim.atomic_file import write_text_atomic
+from pursuit_sim.atomic_file import unwritable, write_text_atomic
 
 pytestmark = pytest.mark.unit
 
@@ -30,3 +30,12 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path):
         write_text_atomic(path, None)  # type: ignore[arg-type]
     assert path.read_text() == "old\n"
     assert [p.name for p in tmp_path.iterdir()] == ["summary.json"]
+
+
+def test_unwritable_makes_the_folder_or_says_why_not(tmp_path):
+    assert unwritable(tmp_path / "new" / "deeper") is None
+    made = tmp_path / "new" / "deeper"
+    assert made.is_dir() and not any(made.iterdir())
+    (tmp_path / "file").write_text("")
+    assert unwritable(tmp_path / "file" / "sub") == \
+        f"cannot write into {tmp_path}/file/sub (Not a directory)"

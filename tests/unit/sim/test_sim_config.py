@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import pytest
 
+from pursuit_sim import config as config_module
 from pursuit_sim.config import WorldConfig
+from pursuit_sim.grid import disc_offsets
 
 pytestmark = pytest.mark.unit
 
@@ -51,6 +53,16 @@ def test_list_types_are_frozen_to_a_tuple():
     ({"evader_types": (1, 2)}, "evader_types must be empty or have n_evaders = 4 entries"),
     ({"radius": 0.0}, "radius must be a number > 0, got 0.0"),
     ({"radius": float("nan")}, "radius must be a number > 0"),
+    ({"radius": 39}, "radius must be <= 38 on a 36 x 25 map (its sight table would pass "
+     "4194304 entries; 21.64 already sees the whole map), got 39"),
+    ({"radius": float("inf")}, "radius must be a number > 0, got inf"),
+    ({"radius": 1e12}, "radius must be <= 38 on a 36 x 25 map"),
+    ({"radius": 10, "width": 128, "height": 128},
+     "radius must be <= 9 on a 128 x 128 map (its sight table would pass 4194304 entries), "
+     "got 10"),
+    ({"width": 257, "height": 256}, "width x height must be <= 65536 cells (256 x 256"),
+    ({"width": 10**5, "height": 10**5}, "width x height must be <= 65536 cells (256 x 256; "
+     "the set-up grows with the cells squared), got 100000 x 100000 = 10000000000"),
     ({"sight_through_obstacles": "no"}, "sight_through_obstacles must be true or false"),
     ({"evader_policy": "smart"},
      "evader_policy must be one of intelligent, random, got 'smart'"),
@@ -69,6 +81,23 @@ def test_validation_names_the_parameter_and_range(overrides, expected):
     message = str(info.value)
     assert message.startswith(expected)
     assert "\n" not in message
+
+
+@pytest.mark.parametrize("overrides", [
+    {"width": 256, "height": 256},
+    {"radius": 38},
+    {"radius": 38, "topology": "bounded"},
+    {"radius": 3, "width": 3, "height": 3, "n_predators": 3, "n_evaders": 1},
+    {"radius": 9, "width": 128, "height": 128},
+    {"radius": 3, "width": 256, "height": 256},
+])
+def test_the_largest_map_and_radii_allowed(overrides):
+    WorldConfig(**overrides).validate()
+
+
+@pytest.mark.parametrize("radius", [0.5, 1, 1.5, 2.9, 3, 5, 7.07, 7.08, 12.5, 38])
+def test_the_sight_budget_counts_the_disc_the_table_is_built_from(radius):
+    assert config_module._disc_size(radius) == len(disc_offsets(radius))
 
 
 def test_agents_fit_uses_the_obstacle_target():

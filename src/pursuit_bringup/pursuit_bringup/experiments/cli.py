@@ -23,6 +23,7 @@ from pathlib import Path
 
 from pursuit_predator.qlearning.loader import load_motion_policy, resolve_policy
 from pursuit_predator.qlearning.policy import PolicyError, file_sha256
+from pursuit_sim.atomic_file import unwritable
 
 from ..options import OneLineParser
 from . import analysis, figures
@@ -212,8 +213,10 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         return 0
     out = Path(args.out or f"runs/experiments/{time.strftime('%Y%m%d-%H%M%S')}")
-    if out.exists() and not out.is_dir():
-        print(f"{p.prog}: --out: {out} exists and is not a directory", file=sys.stderr)
+    refused = f"{out} exists and is not a directory" if out.exists() and not out.is_dir() \
+        else unwritable(out)
+    if refused:
+        print(f"{p.prog}: --out: {refused}", file=sys.stderr)
         return 2
     try:
         settings = settings_from(args)
