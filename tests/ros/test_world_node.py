@@ -203,3 +203,26 @@ def test_parameters_are_read_only_after_start(ros_context):
             assert not result.successful and "read-only" in result.reason, (name, result)
     finally:
         node.destroy_node()
+
+
+def test_a_parameter_the_node_does_not_have_is_named_not_ignored(ros_context):
+    """rclpy drops an override nobody declares; a misspelt seed would run seed 0."""
+    from pursuit_sim.ros_interface import unknown_parameters
+
+    misspelt, plain = world(ros_context, sead=3), world(ros_context)
+    try:
+        assert unknown_parameters(misspelt) == ["sead"]
+        assert unknown_parameters(plain) == []
+    finally:
+        misspelt.destroy_node()
+        plain.destroy_node()
+
+
+def test_a_robot_id_outside_the_run_is_refused_not_left_waiting(ros_context):
+    from pursuit_predator.predator_node import PredatorNode
+    from pursuit_sim.ros_interface import ParameterError
+
+    with pytest.raises(ParameterError, match=r"^parameter id must be < n_predators \(10\), "
+                                             r"got 30$"):
+        PredatorNode(context=ros_context, parameter_overrides=[
+            Parameter("id", value=30), Parameter("n_predators", value=10)])

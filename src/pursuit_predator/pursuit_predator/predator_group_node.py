@@ -180,7 +180,12 @@ def spin_group(robots: list, hub=None, period: float = 0.1) -> None:
 def main(argv: list[str] | None = None) -> int:
     from rclpy.utilities import remove_ros_args
 
-    from pursuit_sim.ros_interface import bad_ros_arguments, built, run_main
+    from pursuit_sim.ros_interface import (
+        bad_ros_arguments,
+        built,
+        run_main,
+        warn_unknown_parameters,
+    )
 
     argv = sys.argv if argv is None else argv
     try:
@@ -192,6 +197,8 @@ def main(argv: list[str] | None = None) -> int:
     def body(nodes: list) -> None:
         robots, hub = built(lambda: make_nodes(args.ids, args.prefix))
         nodes.extend([*robots, hub])
+        for node in nodes:
+            warn_unknown_parameters(node)
         spin_group(robots, hub)
 
     return run_main("predator_group_node", body, argv)

@@ -51,6 +51,9 @@ def declare_robot(node) -> RobotParameters:
     expected = declare_value(node, "n_predators", 10, "robots in the run")
     if expected < 1:
         raise ParameterError(f"parameter n_predators must be >= 1, got {expected}")
+    if predator_id >= expected:  # the world would never address it: it would wait forever
+        raise ParameterError(f"parameter id must be < n_predators ({expected}), got "
+                             f"{predator_id}")
     # Longer than the coordinator's (2 s), shorter than the world's (5 s): when a robot
     # is missing, the coordinator gives up first and still relays the rest.
     input_timeout = declare_value(node, "input_timeout", 3.0,

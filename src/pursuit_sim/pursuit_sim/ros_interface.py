@@ -334,6 +334,7 @@ def run_node(prog: str, make_node, done, linger: float = 0.0, argv=None) -> int:
     def body(nodes: list) -> None:
         node = built(make_node)
         nodes.append(node)
+        warn_unknown_parameters(node)
         spin_until(node, lambda: done(node), node.executor_kind)
         if linger > 0:
             until = time.monotonic() + linger
@@ -352,6 +353,21 @@ def built(make: Callable[[], object]):
         raise  # a node's own, worded already
     except ValueError as error:
         raise ParameterError(f"invalid parameter: {error}") from None
+
+
+def unknown_parameters(node) -> list[str]:
+    """Parameters the node was given (``-p``, a params file) but never declared. rclpy
+    ignores them without a word, so a misspelt one (``sead``) would leave its default."""
+    given = getattr(node, "_parameter_overrides", {})  # rclpy keeps them there (Jazzy)
+    return sorted(name for name in given if not node.has_parameter(name))
+
+
+def warn_unknown_parameters(node) -> None:
+    unknown = unknown_parameters(node)
+    if unknown:
+        node.get_logger().warning(
+            f"ignoring parameter(s) this node does not have: {', '.join(unknown)} "
+            f"(its own: {', '.join(sorted(node._parameters))})")
 
 
 def run_main(prog: str, body: Callable[[list], None], argv=None) -> int:
