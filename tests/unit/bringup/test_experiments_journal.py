@@ -38,6 +38,9 @@ def test_a_rerun_resumes_from_the_journal(tmp_path):
     journal.write_text("\n".join(lines[:-1]) + "\n" + lines[-1][: len(lines[-1]) // 2])
     resumed, timing = run_jobs(jobs, 1, journal=journal)
     assert timing.resumed == timing.unique_episodes - 1 and resumed == first
+    # The episode run again went on a line of its own, not onto the half line.
+    _, timing = run_jobs(jobs, 1, journal=journal)
+    assert timing.resumed == timing.unique_episodes
 
 
 def test_episodes_of_other_code_or_policy_run_again(tmp_path, monkeypatch):

@@ -5,7 +5,11 @@ episode each), so the test does not depend on the committed ones."""
 from __future__ import annotations
 
 import csv
+import json
+import os
+import signal
 import subprocess
+import time
 from pathlib import Path
 
 import pytest
@@ -107,3 +111,38 @@ def test_a_missing_policy_or_unknown_experiment_is_one_line(tmp_path):
     assert result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1
     result = experiment("fig3", "--seeds", "0")
     assert result.returncode == 2 and "--seeds" in result.stderr
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_every_process_and_keeps_the_journal(tmp_path):
+    """A terminal's Ctrl-C reaches the whole process group, the workers included: the
+    run stops at once (no worker left running the queue), in one line, exit 130."""
+    journal = tmp_path / "episodes.jsonl"
+
+    def own_group() -> None:  # a terminal's foreground job: SIGINT at its default
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        os.setsid()
+
+    process = subprocess.Popen(
+        [str(SCRIPT), "table3", "--seeds", "60", "--jobs", "2",
+         "--out", str(tmp_path)], preexec_fn=own_group, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and process.poll() is None and (
+                not journal.is_file() or journal.read_text().count("\n") < 2):
+            time.sleep(0.1)
+        assert process.poll() is None, process.stderr.read()
+        os.killpg(process.pid, signal.SIGINT)
+        status = process.wait(timeout=30)
+        err = process.stderr.read()
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+    assert status == 130, err
+    assert "Traceback" not in err
+    assert err.strip().splitlines()[-1].startswith("experiment.sh table3: interrupted; ")
+    left = subprocess.run(["ps", "-o", "pid=", "-g", str(process.pid)], capture_output=True,
+                          text=True, check=False).stdout.split()
+    assert left == []
+    entries = [json.loads(line) for line in journal.read_text().splitlines()]
+    assert len(entries) >= 2

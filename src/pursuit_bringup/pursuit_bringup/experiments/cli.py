@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import sys
 import time
 from dataclasses import asdict
@@ -218,12 +219,24 @@ def main(argv: list[str] | None = None) -> int:
     if refused:
         print(f"{p.prog}: --out: {refused}", file=sys.stderr)
         return 2
+    previous = signal.signal(signal.SIGTERM, _interrupt)  # a kill stops as Ctrl-C does
     try:
         settings = settings_from(args)
         return run(command, settings, out, args.jobs, argv)
     except ValueError as error:
         print(f"{p.prog}: {error}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"\n{p.prog}: interrupted; every episode finished so far is in "
+              f"{out / 'episodes.jsonl'}, and the same command resumes from there",
+              file=sys.stderr)
+        return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
 
 
 if __name__ == "__main__":

@@ -19,9 +19,10 @@ experiments run one after another into one folder share it.
 from __future__ import annotations
 
 import json
+import multiprocessing
+import signal
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -94,16 +95,36 @@ def run_jobs(jobs: Sequence[Job], n_jobs: int = 1,
                 results[key] = log.add(key, origin[key], outcome(unique[key]))
                 _tick(progress)
         else:
-            with ProcessPoolExecutor(max_workers=n_jobs) as pool:
-                futures = {pool.submit(outcome, unique[key]): key for key in order}
-                for future in as_completed(futures):
-                    key = futures[future]
-                    results[key] = log.add(key, origin[key], future.result())
+            # The workers ignore Ctrl-C (the terminal sends it to the whole group): the
+            # parent alone stops, kills them and keeps what the journal holds.
+            pool = multiprocessing.Pool(n_jobs, initializer=_ignore_interrupts)
+            try:
+                items = [(key, unique[key]) for key in order]
+                for key, result in pool.imap_unordered(_keyed_outcome, items):
+                    results[key] = log.add(key, origin[key], result)
                     _tick(progress)
+                pool.close()
+            except BaseException:
+                pool.terminate()
+                raise
+            finally:
+                pool.join()
     rows = [job_row(job, results[key][0]) for job, key in zip(jobs, keys, strict=True)]
     timing = Timing(len(jobs), len(unique), n_jobs, time.perf_counter() - started,
                     sum(seconds for _, seconds in results.values()), resumed)
     return rows, timing
+
+
+def _ignore_interrupts() -> None:
+    """A worker's signals: Ctrl-C is the parent's to act on, and a SIGTERM (the parent's
+    ``terminate``) ends it, whatever handler the parent had when it forked."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def _keyed_outcome(item: tuple[str, RunConfig]) -> tuple[str, tuple[dict[str, Any], float]]:
+    key, config = item
+    return key, outcome(config)
 
 
 def read_journal(path: Path, wanted: dict[str, str]
@@ -134,7 +155,11 @@ class _Journal:
     def __enter__(self) -> _Journal:
         if self.path is not None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
+            cut = self.path.is_file() and self.path.stat().st_size > 0 \
+                and not self.path.read_bytes().endswith(b"\n")
             self.handle = self.path.open("a")
+            if cut:  # a kill mid-line: the next entry starts on a line of its own
+                self.handle.write("\n")
         return self
 
     def add(self, key: str, origin: str, result: tuple[dict[str, Any], float]
