@@ -146,3 +146,19 @@ def test_ctrl_c_stops_every_process_and_keeps_the_journal(tmp_path):
     assert left == []
     entries = [json.loads(line) for line in journal.read_text().splitlines()]
     assert len(entries) >= 2
+
+
+@pytest.mark.slow
+def test_the_report_labels_arm_a_as_the_run_that_wrote_fig2(quick_runs, policies, tmp_path):
+    """``all`` then ``fig2 --a-motion factored`` into one folder: fig2.csv is the second
+    run's, and so must be the label of its arm A (it was the first timing file's)."""
+    import shutil
+
+    out = tmp_path / "runs"
+    shutil.copytree(quick_runs[0], out)
+    result = experiment("fig2", "--quick", "--a-motion", "factored", "--out", str(out),
+                        *policies)
+    assert result.returncode == 0, result.stderr
+    report = (out / "report.md").read_text()
+    assert "A: association rules, intelligent forecast, Q-learning (factored);" in report
+    assert "A: association rules, intelligent forecast, Q-learning (joint)" not in report

@@ -154,8 +154,12 @@ def render(out: Path) -> Path:
     present = [e for e in EXPERIMENTS if (out / f"{e}.csv").is_file()]
     if not present:
         raise ValueError(f"no experiment CSV ({', '.join(EXPERIMENTS)}) in {out}")
-    runs = [json.loads(p.read_text()) for p in sorted(out.glob("timing-*.json"))]
-    label = next((r["a_label"] for r in runs if "fig2" in r["settings"]["experiments"]),
+    timings = sorted(out.glob("timing-*.json"))
+    runs = [json.loads(p.read_text()) for p in timings]
+    # fig2.csv is the last fig2 run's (``all`` or ``fig2``): A's label is that run's.
+    newest = sorted(zip(timings, runs, strict=True), key=lambda pair: pair[0].stat().st_mtime)
+    label = next((r["a_label"] for _, r in reversed(newest)
+                  if "fig2" in r["settings"]["experiments"]),
                  "A: association rules, intelligent forecast, Q-learning")
     rows: list[dict] = []
     results = {"fig2": None, "fig3": None, "table3": None}
