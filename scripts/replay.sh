@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Replay a recorded run, no ROS needed: an animated GIF, the episode figure, the summary.
 #   scripts/replay.sh RUN [--gif FILE] [--png FILE] [--summary] [--stride N] [--fps F]
-# RUN is a bag (runs/<stamp>/bag) or a headless episode.json (or its --out folder).
+# RUN is a bag (runs/<stamp>/bag), its run folder, or a headless episode.json (or its
+# --out folder).
 # Options: scripts/replay.sh --help
 # shellcheck source-path=SCRIPTDIR
 set -euo pipefail
@@ -14,8 +15,17 @@ else
   # No set-up here: the ROS-free packages straight from the source tree.
   src="$root/src"
   export PYTHONPATH="$src/pursuit_bringup:$src/pursuit_sim:$src/pursuit_predator:$src/pursuit_coordinator${PYTHONPATH:+:$PYTHONPATH}"
-  if ! python3 -c 'import rosbags, matplotlib, numpy, scipy' 2>/dev/null; then
-    echo "replay.sh: python3 lacks rosbags, matplotlib, numpy or scipy; run scripts/setup.sh (or pip install rosbags matplotlib scipy)" >&2
+  # What the replay imports, the ROS-free cores' own needs (pandas, mlxtend) and --gif's
+  # progress bar (tqdm) included.
+  missing=$(python3 - <<'PY'
+import importlib.util
+needed = ("rosbags", "matplotlib", "numpy", "scipy", "pandas", "mlxtend", "tqdm")
+print(" ".join(m for m in needed if importlib.util.find_spec(m) is None))
+PY
+)
+  if [ -n "$missing" ]; then
+    echo "replay.sh: python3 lacks $missing; run scripts/setup.sh, or" \
+      "pip install -c $root/requirements/lock.txt $missing" >&2
     exit 1
   fi
 fi

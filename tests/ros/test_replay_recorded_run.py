@@ -49,6 +49,13 @@ def test_gif_has_a_frame_per_tick_and_summary_equals_the_runs(run, tmp_path):
     assert (tmp_path / "a.png").stat().st_size > 10_000
 
 
+def test_the_run_folder_stands_for_its_bag(run):
+    result = replay(run, "--summary")
+    assert result.returncode == 0, result.stderr
+    recorded = json.loads((run / "summary.json").read_text())
+    assert comparable(json.loads(result.stdout)) == comparable(recorded)
+
+
 def test_stride(run, tmp_path):
     result = replay(run / "bag", "--gif", tmp_path / "s.gif", "--stride", "4")
     assert result.returncode == 0, result.stderr

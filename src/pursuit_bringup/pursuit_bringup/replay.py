@@ -36,8 +36,8 @@ def _parser() -> argparse.ArgumentParser:
     from .options import OneLineParser
 
     parser = OneLineParser(prog="replay.sh", description=__doc__.split("\n")[0])
-    parser.add_argument("run", help="a bag directory, an episode.json, or the folder "
-                                    "holding episode.json")
+    parser.add_argument("run", help="a bag directory or the run folder holding it (bag/), "
+                                    "an episode.json, or the folder holding episode.json")
     parser.add_argument("--gif", help="write the animation here (one frame per tick, or "
                                       "per --stride ticks)")
     parser.add_argument("--png", help="write the whole-episode figure here")
@@ -92,6 +92,9 @@ def _load(args: argparse.Namespace) -> tuple[EpisodeLog, dict[str, Any] | None]:
                               f"configuration; the headless runner wrote summary.json "
                               f"beside it)")
         return load_episode_log(log_path), None
+    if run.is_dir() and not (run / "metadata.yaml").exists() \
+            and (run / "bag" / "metadata.yaml").is_file():
+        run = run / "bag"  # a run folder of run_pursuit.sh: its bag
     log = episode_log_from_bag(run, args.prefix)
     summary = None
     if args.summary or args.png:
