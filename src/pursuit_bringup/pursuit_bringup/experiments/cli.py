@@ -69,7 +69,8 @@ def parser(command: str) -> OneLineParser:
         help="seeds 0..N-1 per condition (default 100; 2 with --quick)")
     add("--jobs", type=_positive, default=len(os.sched_getaffinity(0)),
         help="worker processes (default: the CPUs, %(default)s)")
-    add("--out", default=None, help="output folder (default runs/experiments/<timestamp>)")
+    add("--out", default=None,
+        help="output folder (default runs/experiments/<timestamp> in the checkout)")
     add("--quick", action="store_true",
         help="a small run: 2 seeds, 4 and 5 evaders in fig3, 300-tick limit")
     add("--a-motion", choices=Q_MOTIONS, default=Settings.a_motion,
@@ -217,7 +218,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{p.prog}: {error}", file=sys.stderr)
             return 2
         return 0
-    out = Path(args.out or f"runs/experiments/{time.strftime('%Y%m%d-%H%M%S')}")
+    # By default under the checkout's runs/, as run_pursuit.sh's, from any directory.
+    root = Path(os.environ.get("PURSUIT_ROOT", "."))
+    out = Path(args.out) if args.out else \
+        root / "runs" / "experiments" / time.strftime("%Y%m%d-%H%M%S")
     refused = f"{out} exists and is not a directory" if out.exists() and not out.is_dir() \
         else unwritable(out)
     if refused:
