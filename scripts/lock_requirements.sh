@@ -13,15 +13,15 @@ what would change, leaving the lock alone (exit 1 if anything would).
 USAGE
 }
 check=false
+if [ "$#" -gt 1 ]; then
+  echo "lock_requirements.sh: one argument at most (allowed: --check, --help)" >&2; exit 2
+fi
 case "${1-}" in
   "") ;;
   --check) check=true ;;
   -h|--help) usage; exit 0 ;;
   *) echo "lock_requirements.sh: unknown argument '$1' (allowed: --check, --help)" >&2; exit 2 ;;
 esac
-if [ "$#" -gt 1 ]; then
-  echo "lock_requirements.sh: one argument at most (allowed: --check, --help)" >&2; exit 2
-fi
 here=$(cd "$(dirname "$0")/.." && pwd)
 lock="$here/requirements/lock.txt"
 tmp=$(mktemp -d)
@@ -50,6 +50,6 @@ if $check; then
   if [ -z "$changes" ]; then echo "requirements/lock.txt is up to date"; exit 0; fi
   echo "requirements/lock.txt would change (< now, > resolved):"; echo "$changes"; exit 1
 fi
-mv "$tmp/lock.txt" "$lock"
+cp "$tmp/lock.txt" "$lock.new" && mv "$lock.new" "$lock"  # a rename within the folder
 echo "wrote requirements/lock.txt ($(grep -vc '^#' "$lock") pins;" \
   "$(printf '%s\n' "$changes" | grep -c '^>' || true) new or moved)"

@@ -18,13 +18,19 @@ else
   # What the replay imports, the ROS-free cores' own needs (pandas, mlxtend) and --gif's
   # progress bar (tqdm) included.
   missing=$(python3 - <<'PY'
-import importlib.util
+import importlib
+def broken(name):  # imported, not only found: a broken install counts as missing
+    try:
+        importlib.import_module(name)
+    except Exception:
+        return True
+    return False
 needed = ("rosbags", "matplotlib", "numpy", "scipy", "pandas", "mlxtend", "tqdm")
-print(" ".join(m for m in needed if importlib.util.find_spec(m) is None))
+print(" ".join(m for m in needed if broken(m)))
 PY
 )
   if [ -n "$missing" ]; then
-    echo "replay.sh: python3 lacks $missing; run scripts/setup.sh, or" \
+    echo "replay.sh: python3 lacks (or cannot import) $missing; run scripts/setup.sh, or" \
       "pip install -c $root/requirements/lock.txt $missing" >&2
     exit 1
   fi

@@ -210,12 +210,16 @@ def test_a_parameter_the_node_does_not_have_is_named_not_ignored(ros_context):
     from pursuit_sim.ros_interface import unknown_parameters
 
     misspelt, plain = world(ros_context, sead=3), world(ros_context)
+    # A process's -p values reach all its nodes: "seed" is not the hub's mistake.
+    hub = Node("hub", context=ros_context, parameter_overrides=[Parameter("seed", value=3)])
     try:
         assert unknown_parameters(misspelt) == ["sead"]
         assert unknown_parameters(plain) == []
+        assert unknown_parameters(hub) == ["seed"]
+        assert unknown_parameters(plain, hub) == []
     finally:
-        misspelt.destroy_node()
-        plain.destroy_node()
+        for node in (misspelt, plain, hub):
+            node.destroy_node()
 
 
 def test_a_robot_id_outside_the_run_is_refused_not_left_waiting(ros_context):

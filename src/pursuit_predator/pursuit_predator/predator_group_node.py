@@ -197,8 +197,7 @@ def main(argv: list[str] | None = None) -> int:
     def body(nodes: list) -> None:
         robots, hub = built(lambda: make_nodes(args.ids, args.prefix))
         nodes.extend([*robots, hub])
-        for node in nodes:
-            warn_unknown_parameters(node)
+        warn_unknown_parameters(*nodes)
         spin_group(robots, hub)
 
     return run_main("predator_group_node", body, argv)

@@ -14,6 +14,7 @@ from typing import Any
 
 from .capture_probability import CaptureWeights
 from .grid import TOPOLOGIES
+from .perception import SAMPLES_PER_CELL
 
 EVADER_POLICIES = ("intelligent", "random")
 EVADER_TYPES = (1, 2, 3, 4)
@@ -23,9 +24,11 @@ MAX_SEED = 2**63 - 1  # the ROS runner passes the seed as an int64 parameter
 # 128 x 128 here and growing with the cells squared (about a minute at 256 x 256), in
 # every robot process of a ROS run.
 MAX_CELLS = 256 * 256
-# The sight table every process holds: one set of visible cells per cell. 2^22 entries
-# are some 400 MB to build (16.5 million, a radius of 18 at 128 x 128, took 1.5 GB).
-MAX_SIGHT_ENTRIES = 2**22
+# The sight table every process holds: one set of visible cells per cell, built from
+# every cell's disc of offsets (and, with line of sight, samples along each). 2^23
+# entries are some 1 GB to build (a radius of 12 at 128 x 128 took 987 MB; 18, 16.5
+# million entries, 1.5 GB).
+MAX_SIGHT_ENTRIES = 2**23
 
 
 @dataclass(frozen=True)
@@ -108,10 +111,10 @@ class WorldConfig:
         self._validate_agents_fit()
         self._validate_types()
         _check_positive("radius", self.radius)
-        self._validate_radius_fits()
         if not isinstance(self.sight_through_obstacles, bool):
             _fail(f"sight_through_obstacles must be true or false, got "
                   f"{self.sight_through_obstacles!r}")
+        self._validate_radius_fits()
         if self.evader_policy not in EVADER_POLICIES:
             _fail(f"evader_policy must be one of {', '.join(EVADER_POLICIES)}, got "
                   f"{self.evader_policy!r}")
@@ -137,13 +140,15 @@ class WorldConfig:
     def _validate_radius_fits(self) -> None:
         """The sight table (every cell's disc of offsets, then its visible cells) must fit
         its budget: a huge radius would otherwise exhaust the memory while it is built."""
-        if _sight_entries(self.n_cells, self.radius) <= MAX_SIGHT_ENTRIES:
+        def entries(radius: float) -> float:
+            return _sight_entries(self.n_cells, radius, self.sight_through_obstacles)
+
+        if entries(self.radius) <= MAX_SIGHT_ENTRIES:
             return
         low, high = 0, _RADIUS_SCAN  # the largest integer radius within the budget
         while low < high:
             mid = (low + high + 1) // 2
-            low, high = (mid, high) if _sight_entries(self.n_cells, mid) <= MAX_SIGHT_ENTRIES \
-                else (low, mid - 1)
+            low, high = (mid, high) if entries(mid) <= MAX_SIGHT_ENTRIES else (low, mid - 1)
         if self.topology == "torus":
             whole = math.hypot(self.width // 2, self.height // 2)
         else:
@@ -186,11 +191,13 @@ def _is_real(value: Any) -> bool:
 _RADIUS_SCAN = 4096  # past this radius every map's table is over budget (4096^2 > 2^22)
 
 
-def _sight_entries(n_cells: int, radius: float) -> float:
-    """The entries of the sight table's build: every cell's disc of offsets."""
+def _sight_entries(n_cells: int, radius: float, through_obstacles: bool = True) -> float:
+    """The entries of the sight table's build: every cell's disc of offsets, and with
+    line of sight the samples along each offset (``SightTable._clear``)."""
     if radius > _RADIUS_SCAN:
         return math.inf
-    return n_cells * _disc_size(radius)
+    samples = 1 if through_obstacles else max(1, SAMPLES_PER_CELL * math.floor(radius))
+    return n_cells * _disc_size(radius) * samples
 
 
 def _disc_size(radius: float) -> int:

@@ -355,19 +355,22 @@ def built(make: Callable[[], object]):
         raise ParameterError(f"invalid parameter: {error}") from None
 
 
-def unknown_parameters(node) -> list[str]:
-    """Parameters the node was given (``-p``, a params file) but never declared. rclpy
-    ignores them without a word, so a misspelt one (``sead``) would leave its default."""
-    given = getattr(node, "_parameter_overrides", {})  # rclpy keeps them there (Jazzy)
-    return sorted(name for name in given if not node.has_parameter(name))
+def unknown_parameters(*nodes) -> list[str]:
+    """Parameters the nodes of one process were given (``-p``, a params file) that none
+    of them declared. rclpy ignores them without a word, so a misspelt one (``sead``)
+    would leave its default. (A process's nodes all get its ``-p`` values: a robot's
+    parameter given to a group process is not the hub's mistake.)"""
+    given = set().union(*(getattr(n, "_parameter_overrides", {}) for n in nodes))  # rclpy's
+    return sorted(name for name in given if not any(n.has_parameter(name) for n in nodes))
 
 
-def warn_unknown_parameters(node) -> None:
-    unknown = unknown_parameters(node)
+def warn_unknown_parameters(*nodes) -> None:
+    unknown = unknown_parameters(*nodes)
     if unknown:
-        node.get_logger().warning(
-            f"ignoring parameter(s) this node does not have: {', '.join(unknown)} "
-            f"(its own: {', '.join(sorted(node._parameters))})")
+        own = sorted(set().union(*(n._parameters for n in nodes)))
+        nodes[0].get_logger().warning(
+            f"ignoring parameter(s) no node here has: {', '.join(unknown)} "
+            f"(theirs: {', '.join(own)})")
 
 
 def run_main(prog: str, body: Callable[[list], None], argv=None) -> int:

@@ -5,6 +5,11 @@ code or another policy is run again, never reused."""
 from __future__ import annotations
 
 import json
+import os
+import signal
+import sys
+import time
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import replace
 
 import pytest
@@ -74,3 +79,25 @@ def test_the_code_digest_follows_the_episode_code_only(tmp_path, monkeypatch):
     assert provenance.sources_digest(("fake_cores",)) == first  # decides no episode
     (package / "__init__.py").write_text("STEP = 2\n")
     assert provenance.sources_digest(("fake_cores",)) != first
+
+
+_REAL_OUTCOME = runner.outcome
+_DOOMED: list = []  # the config whose worker the "kernel" kills
+
+
+def _killed_by_the_system(config):
+    if _DOOMED and config == _DOOMED[0]:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return _REAL_OUTCOME(config)
+
+
+def test_a_worker_killed_by_the_system_breaks_the_run_at_once(monkeypatch, tmp_path):
+    """The kernel's OOM killer takes a worker: the run stops with BrokenProcessPool (the
+    CLI says so in one line) instead of waiting for it forever; finished episodes stay."""
+    jobs = small_jobs()
+    monkeypatch.setattr(runner, "outcome", _killed_by_the_system)
+    monkeypatch.setattr(sys.modules[__name__], "_DOOMED", [jobs[-1].config])
+    started = time.monotonic()
+    with pytest.raises(BrokenProcessPool):
+        run_jobs(jobs, 2, journal=tmp_path / "episodes.jsonl")
+    assert time.monotonic() - started < 60

@@ -135,14 +135,17 @@ def test_ctrl_c_stops_every_process_and_keeps_the_journal(tmp_path):
         os.killpg(process.pid, signal.SIGINT)
         status = process.wait(timeout=30)
         err = process.stderr.read()
+        time.sleep(0.5)  # a worker left running would still be in the group now
+        left = subprocess.run(["ps", "-o", "pid=", "-g", str(process.pid)],
+                              capture_output=True, text=True, check=False).stdout.split()
     finally:
-        if process.poll() is None:
+        try:  # whatever the run left behind, the workers included
             os.killpg(process.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
     assert status == 130, err
     assert "Traceback" not in err
     assert err.strip().splitlines()[-1].startswith("experiment.sh table3: interrupted; ")
-    left = subprocess.run(["ps", "-o", "pid=", "-g", str(process.pid)], capture_output=True,
-                          text=True, check=False).stdout.split()
     assert left == []
     entries = [json.loads(line) for line in journal.read_text().splitlines()]
     assert len(entries) >= 2

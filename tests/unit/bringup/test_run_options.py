@@ -26,7 +26,7 @@ pytestmark = pytest.mark.unit
     (["--motion", "greedy", "--policy", "p.json.gz"],
      "--policy: only a Q-learning motion (joint, factored) uses a policy"),
     (["--evaders", "2000"], "--predators + --evaders: n_predators + n_evaders must be <= 810"),
-    (["--radius", "1000"], "--radius: radius must be <= 38 on a 36 x 25 map"),
+    (["--radius", "1000"], "--radius: radius must be <= 54 on a 36 x 25 map"),
     (["--width", "1000", "--height", "1000"], "--width x --height: width x height must be <="),
 ])
 def test_a_bad_value_is_one_line_naming_its_option(argv, message, capsys):

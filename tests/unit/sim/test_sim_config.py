@@ -53,13 +53,16 @@ def test_list_types_are_frozen_to_a_tuple():
     ({"evader_types": (1, 2)}, "evader_types must be empty or have n_evaders = 4 entries"),
     ({"radius": 0.0}, "radius must be a number > 0, got 0.0"),
     ({"radius": float("nan")}, "radius must be a number > 0"),
-    ({"radius": 39}, "radius must be <= 38 on a 36 x 25 map (its sight table would pass "
-     "4194304 entries; 21.64 already sees the whole map), got 39"),
-    ({"radius": float("inf")}, "radius must be a number > 0, got inf"),
-    ({"radius": 1e12}, "radius must be <= 38 on a 36 x 25 map"),
-    ({"radius": 10, "width": 128, "height": 128},
-     "radius must be <= 9 on a 128 x 128 map (its sight table would pass 4194304 entries), "
+    ({"radius": 55}, "radius must be <= 54 on a 36 x 25 map (its sight table would pass "
+     "8388608 entries; 21.64 already sees the whole map), got 55"),
+    ({"radius": 10, "sight_through_obstacles": False},
+     "radius must be <= 9 on a 36 x 25 map (its sight table would pass 8388608 entries), "
      "got 10"),
+    ({"radius": float("inf")}, "radius must be a number > 0, got inf"),
+    ({"radius": 1e12}, "radius must be <= 54 on a 36 x 25 map"),
+    ({"radius": 13, "width": 128, "height": 128},
+     "radius must be <= 12 on a 128 x 128 map (its sight table would pass 8388608 entries), "
+     "got 13"),
     ({"width": 257, "height": 256}, "width x height must be <= 65536 cells (256 x 256"),
     ({"width": 10**5, "height": 10**5}, "width x height must be <= 65536 cells (256 x 256; "
      "the set-up grows with the cells squared), got 100000 x 100000 = 10000000000"),
@@ -85,10 +88,11 @@ def test_validation_names_the_parameter_and_range(overrides, expected):
 
 @pytest.mark.parametrize("overrides", [
     {"width": 256, "height": 256},
-    {"radius": 38},
-    {"radius": 38, "topology": "bounded"},
+    {"radius": 54},
+    {"radius": 54, "topology": "bounded"},
+    {"radius": 9, "sight_through_obstacles": False},
     {"radius": 3, "width": 3, "height": 3, "n_predators": 3, "n_evaders": 1},
-    {"radius": 9, "width": 128, "height": 128},
+    {"radius": 12, "width": 128, "height": 128},
     {"radius": 3, "width": 256, "height": 256},
 ])
 def test_the_largest_map_and_radii_allowed(overrides):

@@ -19,6 +19,7 @@ import os
 import signal
 import sys
 import time
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict
 from pathlib import Path
 
@@ -124,6 +125,9 @@ def run(command: str, settings: Settings, out: Path, n_jobs: int, argv: list[str
     figures and report of every experiment whose CSV is in ``out``."""
     experiments = list(EXPERIMENTS) if command == "all" else [command]
     used = policies(experiments, settings)
+    refused = unwritable(out)  # made now, once the settings and policies are known good
+    if refused:
+        raise ValueError(f"--out: {refused}")
     jobs = [job for e in experiments for job in jobs_of(e, settings)]
     from tqdm import tqdm
 
@@ -222,10 +226,8 @@ def main(argv: list[str] | None = None) -> int:
     root = Path(os.environ.get("PURSUIT_ROOT", "."))
     out = Path(args.out) if args.out else \
         root / "runs" / "experiments" / time.strftime("%Y%m%d-%H%M%S")
-    refused = f"{out} exists and is not a directory" if out.exists() and not out.is_dir() \
-        else unwritable(out)
-    if refused:
-        print(f"{p.prog}: --out: {refused}", file=sys.stderr)
+    if out.exists() and not out.is_dir():
+        print(f"{p.prog}: --out: {out} exists and is not a directory", file=sys.stderr)
         return 2
     previous = signal.signal(signal.SIGTERM, _interrupt)  # a kill stops as Ctrl-C does
     try:
@@ -235,16 +237,23 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{p.prog}: {error}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"\n{p.prog}: interrupted; every episode finished so far is in "
-              f"{out / 'episodes.jsonl'}, and the same command resumes from there",
-              file=sys.stderr)
+        print(f"\n{p.prog}: interrupted; {_kept(out)}", file=sys.stderr)
         return 130
+    except BrokenProcessPool:
+        print(f"\n{p.prog}: a worker process died (killed by the system: out of memory?); "
+              f"{_kept(out)}", file=sys.stderr)
+        return 1
     finally:
         signal.signal(signal.SIGTERM, previous)
 
 
 def _interrupt(signum, frame) -> None:
     raise KeyboardInterrupt
+
+
+def _kept(out: Path) -> str:
+    return (f"every episode finished so far is in {out / 'episodes.jsonl'}; the same "
+            f"command with --out {out} resumes from there")
 
 
 if __name__ == "__main__":

@@ -19,10 +19,10 @@ experiments run one after another into one folder share it.
 from __future__ import annotations
 
 import json
-import multiprocessing
 import signal
 import time
 from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -95,36 +95,53 @@ def run_jobs(jobs: Sequence[Job], n_jobs: int = 1,
                 results[key] = log.add(key, origin[key], outcome(unique[key]))
                 _tick(progress)
         else:
-            # The workers ignore Ctrl-C (the terminal sends it to the whole group): the
-            # parent alone stops, kills them and keeps what the journal holds.
-            pool = multiprocessing.Pool(n_jobs, initializer=_ignore_interrupts)
-            try:
-                items = [(key, unique[key]) for key in order]
-                for key, result in pool.imap_unordered(_keyed_outcome, items):
-                    results[key] = log.add(key, origin[key], result)
-                    _tick(progress)
-                pool.close()
-            except BaseException:
-                pool.terminate()
-                raise
-            finally:
-                pool.join()
+            def keep(key: str, result: tuple[dict[str, Any], float]) -> None:
+                results[key] = log.add(key, origin[key], result)
+                _tick(progress)
+
+            _run_in_pool({key: unique[key] for key in order}, n_jobs, keep)
     rows = [job_row(job, results[key][0]) for job, key in zip(jobs, keys, strict=True)]
     timing = Timing(len(jobs), len(unique), n_jobs, time.perf_counter() - started,
                     sum(seconds for _, seconds in results.values()), resumed)
     return rows, timing
 
 
-def _ignore_interrupts() -> None:
-    """A worker's signals: Ctrl-C is the parent's to act on, and a SIGTERM (the parent's
-    ``terminate``) ends it, whatever handler the parent had when it forked."""
+_STOPS = {signal.SIGINT, signal.SIGTERM}
+
+
+def _run_in_pool(configs: dict[str, RunConfig], n_jobs: int,
+                 keep: Callable[[str, tuple[dict[str, Any], float]], None]) -> None:
+    """``keep(key, outcome)`` for every config, as the workers finish them.
+
+    A terminal's Ctrl-C reaches the whole process group: the workers ignore it, and the
+    parent, on it or on any error, cancels what has not started and kills the workers,
+    so none goes on with the queue. A worker that dies (the kernel's OOM killer) breaks
+    the pool at once (``BrokenProcessPool``). The signals stay blocked while the
+    workers are forked, so that none sees one before its handlers are set."""
+    blocked = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPS)
+    try:
+        pool = ProcessPoolExecutor(max_workers=n_jobs, initializer=_worker_signals)
+        futures = {pool.submit(outcome, config): key for key, config in configs.items()}
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
+    try:
+        for future in as_completed(futures):
+            keep(futures[future], future.result())
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        for worker in list((getattr(pool, "_processes", None) or {}).values()):
+            worker.terminate()  # the running episodes (the executor has no public kill)
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _worker_signals() -> None:
+    """Ctrl-C is the parent's to act on; a SIGTERM (the parent's ``terminate``) ends the
+    worker, whatever handler the parent had when it forked; then the signals unblock."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
-
-
-def _keyed_outcome(item: tuple[str, RunConfig]) -> tuple[str, tuple[dict[str, Any], float]]:
-    key, config = item
-    return key, outcome(config)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOPS)
 
 
 def read_journal(path: Path, wanted: dict[str, str]
@@ -155,8 +172,7 @@ class _Journal:
     def __enter__(self) -> _Journal:
         if self.path is not None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            cut = self.path.is_file() and self.path.stat().st_size > 0 \
-                and not self.path.read_bytes().endswith(b"\n")
+            cut = _ends_mid_line(self.path)
             self.handle = self.path.open("a")
             if cut:  # a kill mid-line: the next entry starts on a line of its own
                 self.handle.write("\n")
@@ -176,6 +192,15 @@ class _Journal:
     def __exit__(self, *exc) -> None:
         if self.handle is not None:
             self.handle.close()
+
+
+def _ends_mid_line(path: Path) -> bool:
+    """Whether the file's last byte is not a newline (a kill mid-write)."""
+    if not path.is_file() or path.stat().st_size == 0:
+        return False
+    with path.open("rb") as handle:
+        handle.seek(-1, 2)
+        return handle.read(1) != b"\n"
 
 
 def _tick(progress: Callable[[int], None] | None) -> None:
