@@ -101,3 +101,33 @@ def test_a_worker_killed_by_the_system_breaks_the_run_at_once(monkeypatch, tmp_p
     with pytest.raises(BrokenProcessPool):
         run_jobs(jobs, 2, journal=tmp_path / "episodes.jsonl")
     assert time.monotonic() - started < 60
+
+
+def _slow_but_the_first(config):
+    """The first config's episode as it is; every other one 60 s of a long episode."""
+    if config != _DOOMED[0]:
+        time.sleep(60)
+    return _REAL_OUTCOME(config)
+
+
+def test_an_interrupt_in_the_parent_kills_the_running_workers(monkeypatch):
+    """Ctrl-C arrives in the parent (the workers ignore it) while episodes run: the
+    running workers are killed, not waited for, before it is raised on."""
+    import multiprocessing
+
+    jobs = small_jobs()
+    configs = {job.key(): job.config for job in jobs}
+    monkeypatch.setattr(runner, "outcome", _slow_but_the_first)
+    monkeypatch.setattr(sys.modules[__name__], "_DOOMED", [next(iter(configs.values()))])
+
+    def interrupted(key, result) -> None:
+        raise KeyboardInterrupt
+
+    started = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        runner._run_in_pool(configs, 2, interrupted)
+    assert time.monotonic() - started < 30  # the sleeping worker was not waited for
+    deadline = time.monotonic() + 10
+    while multiprocessing.active_children() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert multiprocessing.active_children() == []

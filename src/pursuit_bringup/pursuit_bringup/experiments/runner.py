@@ -128,9 +128,12 @@ def _run_in_pool(configs: dict[str, RunConfig], n_jobs: int,
         for future in as_completed(futures):
             keep(futures[future], future.result())
     except BaseException:
+        # The running episodes: the executor has no public kill, and its shutdown drops
+        # the table of processes, so they are taken first.
+        workers = list((getattr(pool, "_processes", None) or {}).values())
+        for worker in workers:
+            worker.terminate()
         pool.shutdown(wait=False, cancel_futures=True)
-        for worker in list((getattr(pool, "_processes", None) or {}).values()):
-            worker.terminate()  # the running episodes (the executor has no public kill)
         raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
