@@ -188,7 +188,7 @@ def _is_real(value: Any) -> bool:
             and math.isfinite(value))
 
 
-_RADIUS_SCAN = 4096  # past this radius every map's table is over budget (4096^2 > 2^22)
+_RADIUS_SCAN = 4096  # past this radius every map's table is over budget (4096^2 > 2^23)
 
 
 def _sight_entries(n_cells: int, radius: float, through_obstacles: bool = True) -> float:
