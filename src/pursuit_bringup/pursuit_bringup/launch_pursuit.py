@@ -23,6 +23,7 @@ from typing import NoReturn
 from pursuit_sim.atomic_file import unwritable
 from pursuit_sim.ros_interface import TEARDOWN_SECONDS
 
+from . import checkout_root
 from .cli_types import int_at_least, positive_number
 from .dds_profiles import (
     PROFILE_VARIABLES,
@@ -197,7 +198,7 @@ def _raise_interrupt(signum, frame):
 
 def run(argv: list[str] | None = None) -> int:
     args, config = parse_run_args("run_pursuit", argv, _extra_options)
-    root = Path(os.environ.get("PURSUIT_ROOT", Path.cwd())).resolve()
+    root = checkout_root()
     folder = _run_folder(root, args.out)
     summary_path = folder / "summary.json"
     record = not args.no_record

@@ -27,6 +27,7 @@ from pursuit_predator.qlearning.loader import load_motion_policy, resolve_policy
 from pursuit_predator.qlearning.policy import PolicyError, file_sha256
 from pursuit_sim.atomic_file import unwritable
 
+from .. import checkout_root
 from ..options import OneLineParser
 from . import analysis, figures
 from .conditions import EXPERIMENTS, Q_MOTIONS, TABLE3_MOTIONS, Settings, jobs_of, motions_used
@@ -223,9 +224,8 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         return 0
     # By default under the checkout's runs/, as run_pursuit.sh's, from any directory.
-    root = Path(os.environ.get("PURSUIT_ROOT", "."))
     out = Path(args.out) if args.out else \
-        root / "runs" / "experiments" / time.strftime("%Y%m%d-%H%M%S")
+        checkout_root() / "runs" / "experiments" / time.strftime("%Y%m%d-%H%M%S")
     if out.exists() and not out.is_dir():
         print(f"{p.prog}: --out: {out} exists and is not a directory", file=sys.stderr)
         return 2
