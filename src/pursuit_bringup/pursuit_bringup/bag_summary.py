@@ -16,7 +16,12 @@ the graph published, tick by tick, and fed to the same ``EpisodeMetrics`` and
 
 Transport fields: ``missed_actions`` counts the online robots without a recorded action
 for a tick, ``offline_predators`` comes from the final state and ``wall_seconds`` from
-the stamps of the first and final states; ``dropped_messages`` is not in a bag (null).
+the stamps of the first and final states; ``dropped_messages``, ``faults`` and
+``fault_events`` are the world's own counters, not in a bag (null: unknown, not none).
+
+A final state before the episode's end (neither the m-th capture nor the tick limit) is
+the world's answer to Ctrl-C or SIGTERM: the summary is then marked ``"interrupted":
+true``, as the world marks its own.
 """
 
 from __future__ import annotations
@@ -65,7 +70,10 @@ def summary_from_bag(path: str | os.PathLike, prefix: str = DEFAULT_PREFIX) -> d
         missed_actions=_missed(states, actions),
         offline_predators=[p.id for p in states[-1].predators if not p.online],
         wall_seconds=_seconds(states[-1]) - _seconds(states[0]))
-    summary["dropped_messages"] = None  # the world's drop counters are not recorded
+    if not metrics.done:  # the world ended the episode early (SIGINT, SIGTERM)
+        summary["interrupted"] = True
+    # The world's counters are not recorded: unknown here, which {} or [] would deny.
+    summary["dropped_messages"] = summary["faults"] = summary["fault_events"] = None
     return summary
 
 

@@ -91,6 +91,25 @@ def test_summary_from_the_bag_equals_the_runs_summary(episode, tmp_path):
     summary = summary_from_bag(bag)
     assert comparable(summary) == comparable(json.loads(json.dumps(episode.summary())))
     assert summary["missed_actions"] == 0 and summary["dropped_messages"] is None
+    # The world's fault counters are not in a bag either: unknown, not "none" ({}, []).
+    assert summary["faults"] is None and summary["fault_events"] is None
+    assert "interrupted" not in summary
+
+
+def test_a_bag_the_world_ended_early_gives_an_interrupted_summary(tmp_path):
+    """Ctrl-C: the world ends the episode at a tick boundary with a final state before
+    the m-th capture or the tick limit; the summary recomputed from such a bag says
+    so, as the world's own does, and is otherwise the record of the ticks played."""
+    run = HeadlessEpisode(CONFIG)
+    run.trace = []
+    for _ in range(7):
+        run.step()
+    assert not run.done
+    summary = summary_from_bag(record(run, tmp_path / "bag"))
+    assert summary["interrupted"] is True and summary["ticks"] == 7
+    assert summary["censored"] is False and summary["capture_time"] is None
+    world = {**json.loads(json.dumps(run.summary())), "interrupted": True}
+    assert comparable(summary) == comparable(world)
 
 
 def test_cli_gif_one_frame_per_tick_png_and_summary(episode, tmp_path, capsys):
