@@ -77,7 +77,10 @@ class HeadlessEpisode:
         self.config = config.validate()
         self.world = World(config.world)
         self.metrics = EpisodeMetrics.for_config(config.world)
-        grid = self.world.grid.build_tables()  # set-up, as the nodes do at start-up
+        # Set-up, as the nodes do at start-up; one process holds every robot here, so
+        # a large map (up to 128 x 128) keeps its whole distance table: its few seconds
+        # and 1 GiB replace a search in every tick (``Grid.hold_whole_table``).
+        grid = self.world.grid.build_tables(whole_table=True)
         # The robots' sight table is the world's (same radius and rule): a 128 x 128 map
         # has 16,384 frozensets in one, which every full garbage collection walks.
         context = MapContext.build(grid, config.predator, self.world.sight)
