@@ -6,11 +6,19 @@ each wait bounded by ``action_timeout``; a missing action means stay, and a robo
 misses ``offline_after`` ticks in a row is marked offline. Then step the world, publish
 the captures, and open tick t+1. At the end it publishes a final state with
 ``finished``, writes ``summary.json`` (``summary_path``) and exits.
+
+SIGINT or SIGTERM ends the episode early, at the next tick boundary (the open tick is
+finished as usual, so what was played is a prefix of the full episode): the same final
+state, so every robot, the coordinator and the recorder stop as at a normal end, and a
+summary marked ``"interrupted": true``. Before tick 0 there is no episode: the node
+exits without a summary. A second signal stops it at once (the open tick can wait up to
+``action_timeout`` for robots that are gone).
 """
 
 from __future__ import annotations
 
 import json
+import signal
 import sys
 import time
 from dataclasses import asdict
@@ -34,12 +42,15 @@ from .ros_interface import (
     DropLog,
     ParameterError,
     Topics,
+    built,
     declare_dataclass,
     declare_executor,
     declare_value,
-    run_node,
+    run_main,
+    spin_until,
     steady_timer,
     teams_from_message,
+    warn_unknown_parameters,
 )
 from .ros_markers import MarkerBoard
 from .ros_world_faults import COORDINATOR_KEY, WorldFaults
@@ -100,6 +111,10 @@ class WorldNode(WorldFaults, Node):
         self.deadline = Deadline(self.action_timeout)
         self.phase = "discovery"
         self.finished = False
+        self.stop_requested: str | None = None  # the signal that asked to end early
+        self.interrupted = False  # the episode ended at stop_requested, before its end
+        self.stopped_before_start = False  # stop_requested before tick 0: no episode
+        self.stop_now = False  # a second signal: no waiting for the tick boundary
         self._ready_since: float | None = None
         self._started = self._now()
         self._last_tick_time = 0.0
@@ -287,8 +302,23 @@ class WorldNode(WorldFaults, Node):
         if self.phase == "acting" and self.actions.complete and self.teams_inbox.complete:
             self._finish_tick()
 
+    def request_stop(self, why: str) -> None:
+        """End the episode at the next tick boundary (SIGINT, SIGTERM): only a flag here,
+        so it may come at any moment, inside a callback too."""
+        if self.stop_requested is None:
+            self.stop_requested = why
+        else:
+            self.stop_now = True
+
     def _on_timer(self) -> None:
-        if self.phase == "discovery":
+        if self.stop_requested and self.phase == "discovery":
+            self.get_logger().info(f"{self.stop_requested} before tick 0: no episode, no "
+                                   f"summary")
+            self.phase = "stopped"
+            self.stopped_before_start = True
+        elif self.stop_requested and self.phase == "waiting":
+            self._finish_episode()
+        elif self.phase == "discovery":
             self._wait_for_graph()
         elif self.phase == "acting" and self.deadline.expired:
             self._finish_tick()
@@ -322,7 +352,7 @@ class WorldNode(WorldFaults, Node):
         for event in result.captures:
             self.capture_pub.publish(wm.capture_event(event, self.grid.width, stamp,
                                                       self.frame_id))
-        if self.metrics.done:
+        if self.metrics.done or self.stop_requested:
             self._finish_episode()
         elif self.tick_period > 0:
             self.phase = "waiting"
@@ -331,6 +361,7 @@ class WorldNode(WorldFaults, Node):
 
     def _finish_episode(self) -> None:
         self.phase = "finished"
+        self.interrupted = not self.metrics.done
         self._end_time = self._now()
         stamp = self._stamp()
         self.state_pub.publish(self._state_message(stamp, finished=True))
@@ -339,8 +370,9 @@ class WorldNode(WorldFaults, Node):
         if self.summary_path:
             write_summary(summary, self.summary_path)
         rate = summary["ticks"] / max(summary["wall_seconds"] or 0.0, 1e-9)
+        how = f"interrupted ({self.stop_requested})" if self.interrupted else "over"
         self.get_logger().info(
-            f"episode over after {summary['ticks']} ticks ({rate:.0f} ticks/s): "
+            f"episode {how} after {summary['ticks']} ticks ({rate:.0f} ticks/s): "
             f"{summary['n_captures']} captures, capture_time {summary['capture_time']}, "
             f"censored {summary['censored']}")
         self.finished = True
@@ -350,11 +382,23 @@ class WorldNode(WorldFaults, Node):
         dropped = dict(self.dropped)
         start = self._first_tick_time or self._started
         wall = (self._end_time or self._now()) - start
-        return episode_summary(self.metrics, self.run_config, runner="ros",
-                               width=self.grid.width, dropped_messages=dropped,
-                               missed_actions=self.missed_actions, offline_predators=offline,
-                               faults=self.faults, fault_events=self.fault_events,
-                               wall_seconds=wall)
+        summary = episode_summary(self.metrics, self.run_config, runner="ros",
+                                  width=self.grid.width, dropped_messages=dropped,
+                                  missed_actions=self.missed_actions,
+                                  offline_predators=offline, faults=self.faults,
+                                  fault_events=self.fault_events, wall_seconds=wall)
+        if self.interrupted:  # only then: a full episode's summary keeps the common schema
+            summary["interrupted"] = True
+        return summary
+
+    def _on_liveliness(self, key, alive_count: int) -> None:
+        """``WorldFaults``', but once the episode is over the graph leaving (robots and
+        the coordinator exit on the final state while the world lingers) is no fault:
+        noted, not warned about or counted (the summary is written by then)."""
+        if self.phase in ("finished", "stopped"):
+            self.liveness.update(key, alive_count)
+            return
+        super()._on_liveliness(key, alive_count)
 
     # -- helpers -----------------------------------------------------------------------
 
@@ -366,8 +410,37 @@ class WorldNode(WorldFaults, Node):
         return time.monotonic()
 
 
+LINGER = 1.0  # s of spinning after the final state, so late readers get it
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
+def stop_on_signals(node: WorldNode) -> None:
+    """SIGINT and SIGTERM ask the world to end its episode (``request_stop``) instead of
+    rclpy's handling (a KeyboardInterrupt raised inside whatever callback runs, logged as
+    "[FATAL] Exception in 'timers' callback", and the episode left without a summary).
+    The handler only sets a flag."""
+    import rclpy.signals
+
+    rclpy.signals.uninstall_signal_handlers()
+    for sig in STOP_SIGNALS:
+        signal.signal(sig, lambda signum, _frame: node.request_stop(signal.Signals(signum).name))
+
+
 def main(argv: list[str] | None = None) -> int:
-    return run_node("world_node", WorldNode, lambda node: node.finished, linger=1.0, argv=argv)
+    """``run_node``'s, with ``stop_on_signals``: spin until the episode is over (or was
+    stopped before tick 0), then linger ``LINGER`` s."""
+    def body(nodes: list) -> None:
+        node = built(WorldNode)
+        nodes.append(node)
+        warn_unknown_parameters(node)
+        stop_on_signals(node)
+        spin_until(node, lambda: node.finished or node.stopped_before_start or node.stop_now,
+                   node.executor_kind)
+        if node.finished:
+            until = time.monotonic() + LINGER
+            spin_until(node, lambda: time.monotonic() >= until, node.executor_kind, 0.05)
+
+    return run_main("world_node", body, argv)
 
 
 if __name__ == "__main__":
