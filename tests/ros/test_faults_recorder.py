@@ -3,7 +3,9 @@
 SIGINT and SIGTERM at a seeded random moment: the bag is complete and reads to its last
 message, which is a prefix of what was sent (no gap). SIGKILL: nothing can run, so the
 bag is never finished; what the killed recorder left on disk is read back with the mcap
-library's stream reader and the loss is printed (docs/reliability.md quotes it).
+library's stream reader and the loss is printed (docs/reliability.md quotes it): since
+the recorder writes its open chunk out every ``flush_period`` (1 s), an idle recorder
+killed loses nothing it had received.
 """
 
 from __future__ import annotations
@@ -26,7 +28,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.serialization import serialize_message
 from ros_helpers import spin_until
 
-from pursuit_bringup.bag_io import read_bag
+from pursuit_bringup.bag_io import BagWriter, build_typestore, read_bag
+from pursuit_bringup.recorder_node import FLUSH_PERIOD, flush_chunk
 
 pytestmark = [pytest.mark.ros, pytest.mark.faults]
 TOPIC = "/pursuit/world_state"
@@ -134,7 +137,7 @@ def recovered(staging_dir) -> tuple[int, int]:
 
 
 @pytest.mark.parametrize("n", [2000, 8000])
-def test_sigkill_loses_the_unwritten_chunk_and_the_index(ros_context, executor, tmp_path, n):
+def test_sigkill_loses_the_index_but_no_flushed_chunk(ros_context, executor, tmp_path, n):
     stream = Stream(ros_context, executor)
     process = start(tmp_path / "bag")
     try:
@@ -142,6 +145,7 @@ def test_sigkill_loses_the_unwritten_chunk_and_the_index(ros_context, executor, 
         stream.send(n)
         assert stream.pub.wait_for_all_acked(Duration(seconds=30)) is True
         wait_until_idle(process.pid)  # it has taken and written every message it got
+        time.sleep(FLUSH_PERIOD + 0.2)  # and its flush timer has fired since
         process.send_signal(signal.SIGKILL)
         process.wait(timeout=10)
     finally:
@@ -156,5 +160,24 @@ def test_sigkill_loses_the_unwritten_chunk_and_the_index(ros_context, executor, 
     print(f"\nFIGURE recorder SIGKILL after {n} messages of {one} B: {messages} readable "
           f"from the {size} B left on disk, {lost} lost ({lost * one} B of payload); no "
           f"metadata.yaml, so no rosbag2 reader opens it")
-    assert messages <= n  # nothing read twice; a run under one chunk leaves nothing
-    assert lost * one <= 2**20 + 64 * 1024  # at most rosbags' 1 MiB chunk (plus buffers)
+    # Before the flush (rosbags' 1 MiB chunks only) 2000 states left 0 bytes, and 8000
+    # left 6111 readable.
+    assert messages == n, f"{lost} lost"
+
+
+def test_a_flushed_chunk_is_readable_before_the_close_and_the_bag_the_same_after(tmp_path):
+    """``flush_chunk``: what was written is on disk for the stream reader at once, and
+    the closed bag (more, smaller chunks) reads back whole, in order."""
+    typestore = build_typestore()
+    msgtype = "pursuit_msgs/msg/WorldState"
+    bag = BagWriter(tmp_path / "bag", typestore=typestore)
+    for tick in range(30):
+        bag.write_message(TOPIC, msgtype, typestore.deserialize_cdr(
+            serialize_message(state(tick)), msgtype), 1000 + tick)
+        if tick % 10 == 9:
+            assert flush_chunk(bag)
+    assert not flush_chunk(bag)  # nothing new since the last flush
+    staging = [p for p in tmp_path.iterdir() if p.name.endswith(".recording")]
+    assert recovered(staging[0])[0] == 30
+    bag.close()
+    assert [m.tick for _, m in read_bag(tmp_path / "bag")[TOPIC]] == list(range(30))

@@ -11,6 +11,11 @@ the publishers' offered QoS, so the latched map replays latched. After the final
 WorldState (``finished``) it waits ``finish_grace`` for the last captures and markers,
 closes the bag and exits 0; on SIGINT or SIGTERM it closes the bag the same way. Bad
 parameters: one line, exit 2.
+
+Every ``flush_period`` s (MCAP only) the open chunk is written out and the file flushed
+(``flush_chunk``): rosbags keeps up to 1 MiB of messages in memory otherwise, all lost to
+a SIGKILL. What a killed recorder leaves is still no rosbag2 bag (no index, no
+metadata.yaml), but the mcap library's stream reader reads it to the last flush.
 """
 
 from __future__ import annotations
@@ -79,6 +84,27 @@ DESCRIPTIONS = {
     "stop_on_finish": "close the bag and exit after the final WorldState",
     "finish_grace": "seconds to keep recording after the final WorldState",
 }
+FLUSH_PERIOD = 1.0  # s between chunk flushes (parameter flush_period; 0: rosbags' 1 MiB)
+
+
+def flush_chunk(bag: BagWriter) -> bool:
+    """Write the MCAP writer's open chunk to the file and flush it to the OS; False when
+    there was nothing to write or the storage is not rosbags' MCAP writer.
+
+    rosbags 0.11.9 closes a chunk only past 1 MiB and has no setting for it, so this
+    reaches into its writer (``Writer.storage``, an ``McapWriter``: ``chunk``,
+    ``close_chunk()``, ``bio``), with every attribute checked, so another rosbags
+    version only turns the flush off. A chunk written early is an ordinary chunk: the
+    closed bag holds more, smaller ones, with their indexes, and reads the same."""
+    storage = getattr(getattr(bag, "_writer", None), "storage", None)
+    chunk = getattr(storage, "chunk", None)
+    if (bag.closed or chunk is None or not getattr(chunk, "msgs", None)
+            or not callable(getattr(storage, "close_chunk", None))
+            or not hasattr(storage, "bio")):
+        return False
+    storage.close_chunk()
+    storage.bio.flush()
+    return True
 
 
 def message_class(msgtype: str) -> type | None:
@@ -139,6 +165,10 @@ class Recorder(Node):
         for name, (msgtype, profile) in CONTRACT.items():
             self._subscribe(f"{self.settings.prefix}/{name}", msgtype, profile)
         self._discovery = steady_timer(self, self.settings.discovery_period, self.discover)
+        self.flush_period = self._read_flush_period()
+        self._flush_timer = None
+        if self.flush_period > 0 and self.settings.storage == "mcap":
+            self._flush_timer = steady_timer(self, self.flush_period, self.flush)
         # Last: nothing can fail after the bag exists (no spin has run yet).
         self.bag = BagWriter(self.settings.output, self.settings.storage, self.typestore)
         self.get_logger().info(f"recording {self.settings.prefix or '/'}/** to "
@@ -153,6 +183,21 @@ class Recorder(Node):
                                              dynamic_typing=True, read_only=True)
             values[field.name] = self.declare_parameter(field.name, default, descriptor).value
         return RecorderSettings.from_values(values)
+
+    def _read_flush_period(self) -> float:
+        descriptor = ParameterDescriptor(
+            description="seconds between writing the open MCAP chunk to disk (0: only "
+                        "every 1 MiB, rosbags' own)", dynamic_typing=True, read_only=True)
+        value = self.declare_parameter("flush_period", FLUSH_PERIOD, descriptor).value
+        if isinstance(value, bool) or not isinstance(value, int | float) or not value >= 0:
+            raise SettingsError(f"flush_period: must be a number of seconds >= 0, got "
+                                f"{value!r}")
+        return float(value)
+
+    def flush(self) -> None:
+        """The timer's: what was recorded so far onto the disk (``flush_chunk``)."""
+        if self.bag is not None:
+            flush_chunk(self.bag)
 
     # -- subscriptions -----------------------------------------------------------------
     def discover(self) -> None:
@@ -237,7 +282,7 @@ class Recorder(Node):
 
     def close(self) -> None:
         """Finish the bag (idempotent); afterwards ``done`` is true."""
-        for timer in (self._finish_timer, self._discovery):
+        for timer in (self._finish_timer, self._discovery, self._flush_timer):
             if timer is not None:
                 timer.cancel()
         if self.bag is not None and not self.bag.closed:
