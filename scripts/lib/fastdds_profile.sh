@@ -23,6 +23,13 @@ pursuit_fastdds_profile() {
       || [ -n "${FASTDDS_BUILTIN_TRANSPORTS:-}" ]; then
     wanted=fastdds.xml
   fi
+  # Static peers are other hosts; under LOCALHOST the stack's profile leaves Fast DDS's
+  # 4 processes a peer host (docs/install.md), so a host's fifth would never be found.
+  if [ -n "${ROS_STATIC_PEERS:-}" ] && [ "${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}" = LOCALHOST ] \
+      && [ -z "${FASTDDS_BUILTIN_TRANSPORTS:-}" ]; then
+    echo "pursuit: ROS_STATIC_PEERS is set but discovery is LOCALHOST (the scripts' default):" \
+      "export ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET for several hosts (docs/install.md)" >&2
+  fi
   for variable in FASTRTPS_DEFAULT_PROFILES_FILE FASTDDS_DEFAULT_PROFILES_FILE; do
     current=${!variable:-}
     case "$current" in

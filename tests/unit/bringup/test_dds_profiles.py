@@ -96,3 +96,21 @@ def test_the_middleware_record_names_every_variable_and_null_for_unset_or_empty(
     assert record["ROS_DOMAIN_ID"] == "7"
     assert record["ROS_STATIC_PEERS"] is None and "HOME" not in record
     assert set(PROFILE_VARIABLES) <= set(record)
+
+
+@pytest.mark.parametrize("range_, warned", [("", True), ("LOCALHOST", True), ("SUBNET", False)])
+def test_static_peers_under_localhost_discovery_are_named_in_one_line(range_, warned):
+    """Static peers are other hosts: under LOCALHOST the stack's profile reaches only
+    Fast DDS's 4 processes a peer host, so the start says to export SUBNET."""
+    exports = "export ROS_STATIC_PEERS='10.0.0.2;10.0.0.3'"
+    if range_:
+        exports += f"; export ROS_AUTOMATIC_DISCOVERY_RANGE={range_}"
+    script = f". {ROOT}/scripts/lib/fastdds_profile.sh; {exports}; pursuit_fastdds_profile /ws"
+    result = subprocess.run(["env", "-i", "bash", "-uc", script], capture_output=True,
+                            text=True, timeout=30)
+    assert result.returncode == 0
+    lines = result.stderr.splitlines()
+    if warned:
+        assert len(lines) == 1 and "ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET" in lines[0]
+    else:
+        assert lines == []
