@@ -350,13 +350,14 @@ class Grid:
         of robots)."""
         sources = np.asarray(sources, dtype=np.int64)
         targets = np.asarray(targets, dtype=np.int64)
-        if self.n_cells <= EAGER_CELLS:  # the table exists: its rows are the tuples
-            return self.distance_table[sources, targets].astype(np.int64)
+        rows = self.distance_rows  # (on a small map this builds the table)
+        table = self.__dict__.get("distance_table")  # small maps', or a held whole one
+        if table is not None:
+            return table[sources, targets].astype(np.int64)
         out = np.empty(sources.size, dtype=np.int64)
         order = np.argsort(sources, kind="stable")
         by_source = sources[order]
         cuts = (np.flatnonzero(by_source[1:] != by_source[:-1]) + 1).tolist()
-        rows = self.distance_rows
         for start, end in zip([0, *cuts], [*cuts, sources.size], strict=True):
             if start == end:
                 continue
