@@ -70,7 +70,12 @@ def test_missing_truncated_and_foreign_files_are_refused(tmp_path):
     cut.write_bytes(good.read_bytes()[:40])
     refused(cut, "corrupt")
     plain = write(tmp_path / "plain.json.gz", {"format": "pursuit-policy"}, compress=False)
-    refused(plain, "corrupt")
+    assert refused(plain, "not gzipped") == (
+        f"policy file {plain}: not gzipped; a policy file is gzipped JSON (.json.gz), as "
+        "experiment.sh train writes it")
+    (tmp_path / "folder.json.gz").mkdir()
+    assert refused(tmp_path / "folder.json.gz", "directory").endswith(
+        ": is a directory, not a policy file")
     refused(write(tmp_path / "other.json.gz", {"format": "something-else"}), "not a")
     refused(write(tmp_path / "list.json.gz", [1, 2]), "not a")
 
@@ -109,3 +114,48 @@ def test_greedy_needs_no_policy_and_learners_default_to_the_committed_one():
         path = default_policy_path(learner)
         assert path.name == f"{learner}.json.gz"
         assert load_motion_policy(learner).config.learner == learner
+
+
+def test_save_is_atomic_and_leaves_no_temporary_file(tmp_path, monkeypatch):
+    """A failure while writing keeps the old file and leaves nothing beside it; a new
+    file has the permissions open() gives (the umask's), not a temporary file's 0600."""
+    path = tmp_path / "p.json.gz"
+    old = sample("joint")
+    old.save(path)
+    before = path.read_bytes()
+    assert path.stat().st_mode & 0o777 == 0o666 & ~_umask()
+
+    def broken_rename(src, dst):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr("os.replace", broken_rename)
+    with pytest.raises(OSError, match="No space"):
+        sample("factored").save(path)
+    monkeypatch.undo()
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["p.json.gz"]
+
+
+def _umask() -> int:
+    import os
+
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def test_setting_differences_name_what_the_training_world_does_not_share():
+    from pursuit_bringup.run_config import RunConfig
+
+    world = RunConfig().to_dict()["world"]
+    policy = sample("joint")
+    assert policy.setting_differences(world, "association") == []  # no setting recorded
+    policy.training = {"world": world | {"seed": None, "max_ticks": 500},
+                       "strategy": "association"}
+    assert policy.setting_differences(world, "association") == []  # seed, ticks: no part
+    other = world | {"width": 12, "n_predators": 4}
+    assert policy.setting_differences(other, "cbr") == [
+        ("width", 36, 12), ("n_predators", 10, 4), ("strategy", "association", "cbr")]
+    for learner in ("joint", "factored"):  # the committed ones: the paper's setting
+        committed = load_motion_policy(learner)
+        assert committed.setting_differences(world, "association") == []

@@ -32,6 +32,10 @@ class JointTable:
     def size(self) -> int:
         return sum(len(v) for v in self.entries.values())
 
+    def copy(self) -> JointTable:
+        """An independent copy (the trainer keeps one of each finished episode)."""
+        return JointTable({s: dict(acts) for s, acts in self.entries.items()})
+
     def to_json(self) -> dict[str, dict[str, float]]:
         return {s: {str(a): q for a, q in sorted(acts.items())}
                 for s, acts in sorted(self.entries.items())}
@@ -70,6 +74,10 @@ class FactoredTable:
 
     def size(self) -> int:
         return int(sum(np.count_nonzero(~np.isnan(r)) for r in self.entries.values()))
+
+    def copy(self) -> FactoredTable:
+        """An independent copy (the trainer keeps one of each finished episode)."""
+        return FactoredTable({s: row.copy() for s, row in self.entries.items()})
 
     def to_json(self) -> dict[str, list[float | None]]:
         return {str(s): [None if math.isnan(q) else float(q) for q in row]
