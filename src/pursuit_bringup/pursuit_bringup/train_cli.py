@@ -3,14 +3,23 @@
     experiment.sh train --motion factored --episodes 400 --seed 0 --out policy.json.gz
 
 Writes the policy file, and beside it ``<name>.curve.csv`` and ``<name>.curve.png`` (the
-learning curve). The world options are those of a run (default: the paper's setting);
-``--ticks`` defaults to 500 here: a training episode that long has stopped teaching.
+learning curve), each atomically; the three paths are checked before the first episode.
+The world options are those of a run (default: the paper's setting); ``--ticks``
+defaults to 500 here: a training episode that long has stopped teaching.
+
+Ctrl-C (or SIGTERM) keeps what was learned: the policy of the episodes that finished,
+and their curve, are written as at the end, the policy's ``training`` record saying
+``episodes`` k of ``episodes_asked`` N, and the exit status is 130.
 """
 
 from __future__ import annotations
 
+import contextlib
+import os
+import signal
 import sys
 import time
+from collections.abc import Callable, Iterator
 from dataclasses import fields
 from pathlib import Path
 
@@ -20,14 +29,15 @@ from pursuit_sim.atomic_file import unwritable
 from .csv_rows import write_rows_csv
 from .learning_curve import plot_curve
 from .options import OneLineParser, add_run_options, run_config_from_args
-from .training import CURVE_COLUMNS, train
+from .training import CURVE_COLUMNS, TrainingInterrupted, TrainingRun, train
 
+PROG = "experiment.sh train"
 TRAIN_TICKS = 500
 TRAIN_EPISODES = 400
 
 
 def _parser() -> OneLineParser:
-    parser = OneLineParser(prog="experiment.sh train",
+    parser = OneLineParser(prog=PROG,
                            description="Train a Q-learning motion headless.")
     add_run_options(parser, motions=LEARNERS, policy_options=False)  # it learns from scratch
     parser.set_defaults(ticks=TRAIN_TICKS)
@@ -52,7 +62,80 @@ def _stems(out: Path) -> tuple[Path, Path]:
     return out.with_name(name + ".curve.csv"), out.with_name(name + ".curve.png")
 
 
+def _refusals(out: Path) -> list[str]:
+    """Why the three outputs could not be written, one line a path: asked before the
+    training, whose result would be lost at the end."""
+    refused = unwritable(out.parent)
+    if refused:
+        return [f"--out: {refused}"]
+    csv_path, png_path = _stems(out)
+    lines = [f"--out: {out} is a directory; give a file name"] if out.is_dir() else []
+    lines += [f"--out: {path}, where the learning curve goes, is a directory; move it or "
+              f"give another --out" for path in (csv_path, png_path) if path.is_dir()]
+    return lines
+
+
+def _replaced(path: Path, write: Callable[[Path], object]) -> None:
+    """``write`` a temporary file beside ``path`` (same suffix: savefig reads the format
+    from it), fsync it and rename it over ``path``; a failure leaves no temporary file."""
+    partial = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    try:
+        write(partial)
+        fd = os.open(partial, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        os.replace(partial, path)
+    except BaseException:
+        partial.unlink(missing_ok=True)
+        raise
+
+
+@contextlib.contextmanager
+def _signals_held() -> Iterator[None]:
+    """Ctrl-C and SIGTERM ignored while the outputs are written (a second or two), so
+    that the policy and its curve are written together, never one without the other."""
+    previous = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+
+
+def _save(run: TrainingRun, out: Path, title: str) -> str:
+    """The policy, its curve CSV and PNG (each atomically); the policy's SHA-256."""
+    csv_path, png_path = _stems(out)
+    with _signals_held():
+        digest = run.policy.save(out)
+        _replaced(csv_path, lambda path: write_rows_csv(run.curve, path, CURVE_COLUMNS))
+        _replaced(png_path, lambda path: plot_curve(run.curve, path, title))
+    return digest
+
+
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
+def _after_ctrl_c() -> str:
+    return "\n" if sys.stderr.isatty() else ""
+
+
 def main(argv: list[str] | None = None) -> int:
+    previous = signal.signal(signal.SIGTERM, _interrupt)  # a kill stops as Ctrl-C does
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:  # before the first episode: nothing to keep
+        # "\n" after a terminal's "^C"; the bar, if any, has ended its own line
+        print(f"{_after_ctrl_c()}{PROG}: interrupted before the first episode; nothing "
+              "written", file=sys.stderr)
+        return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv: list[str] | None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
     prog = parser.prog
@@ -61,12 +144,9 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return 2
     out = Path(args.out)
-    if out.is_dir():
-        print(f"{prog}: --out: {out} is a directory; give a file name", file=sys.stderr)
-        return 2
-    refused = unwritable(out.parent)  # before the training, whose result would be lost
+    refused = _refusals(out)
     if refused:
-        print(f"{prog}: --out: {refused}", file=sys.stderr)
+        print("\n".join(f"{prog}: {line}" for line in refused), file=sys.stderr)
         return 2
     learner = args.motion
     args.motion = "greedy"  # the base run config; train() sets the learner
@@ -80,25 +160,48 @@ def main(argv: list[str] | None = None) -> int:
     from tqdm import tqdm
 
     started = time.perf_counter()
-    # On a terminal the bar redraws in place; into a log file, a line every 30 s.
+    # On a terminal the bar redraws in place; into a log file, a line every 30 s (the
+    # postfix must not redraw it: update() does, at most once a mininterval).
     with tqdm(total=args.episodes, desc=f"train {learner}", unit="ep", file=sys.stderr,
               mininterval=0.1 if sys.stderr.isatty() else 30) as bar:
         def progress(row):
-            bar.update(1)
             bar.set_postfix(ticks=row["ticks"], reward=row["total_reward"],
-                            table=row["table_size"])
-        run = train(base, learner, args.episodes, args.seed, schedule, progress=progress)
+                            table=row["table_size"], refresh=False)
+            bar.update(1)
+        try:
+            run = train(base, learner, args.episodes, args.seed, schedule,
+                        progress=progress)
+        except TrainingInterrupted as stop:
+            interrupted = stop
+        else:
+            interrupted = None
+    if interrupted is not None:
+        return _keep(interrupted, out, learner, args.seed)
     seconds = time.perf_counter() - started
-    digest = run.policy.save(out)
     csv_path, png_path = _stems(out)
-    write_rows_csv(run.curve, csv_path, CURVE_COLUMNS)
-    plot_curve(run.curve, png_path, f"{learner} Q-learning, {args.episodes} episodes, "
-               f"seed {args.seed}")
+    digest = _save(run, out, f"{learner} Q-learning, {args.episodes} episodes, "
+                   f"seed {args.seed}")
     size = out.stat().st_size
     print(f"{out}: {learner} policy, {run.policy.table.size()} learned values, {size} bytes, "
           f"sha256 {digest[:16]}; {args.episodes} episodes in {seconds:.0f} s; curve "
           f"{csv_path}, {png_path}")
     return 0
+
+
+def _keep(stop: TrainingInterrupted, out: Path, learner: str, seed: int) -> int:
+    """Write what the finished episodes learned; one line; exit status 130."""
+    k, asked = stop.done, stop.asked
+    if k == 0:
+        print(f"{PROG}: interrupted in the first episode; nothing written",
+              file=sys.stderr)
+        return 130
+    csv_path, png_path = _stems(out)
+    digest = _save(stop.run, out, f"{learner} Q-learning, {k} of {asked} episodes "
+                   f"(interrupted), seed {seed}")
+    print(f"{PROG}: interrupted after {k} of {asked} episodes; {out} holds the policy of "
+          f"those {k} (training record: episodes {k}, episodes_asked {asked}; sha256 "
+          f"{digest[:16]}), its curve {csv_path}, {png_path}", file=sys.stderr)
+    return 130
 
 
 if __name__ == "__main__":
