@@ -14,9 +14,10 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 pursuit_load_env "$root" experiment.sh
 command=${1:-}
 case "$command" in
-  run) shift; exec python3 -m pursuit_bringup.headless "$@" ;;
-  train) shift; exec python3 -m pursuit_bringup.train_cli "$@" ;;
-  fig2|fig3|table3|all|report) exec python3 -m pursuit_bringup.experiments.cli "$@" ;;
+  # One entry point, which catches Ctrl-C and SIGTERM from its first statement on (the
+  # commands' imports included): an interrupt is one line and exit status 130.
+  run|train|fig2|fig3|table3|all|report)
+    exec python3 -m pursuit_bringup.experiments.entry "$@" ;;
   ""|-h|--help) sed -n '2,9p' "$0"; exit 0 ;;
   *) echo "experiment.sh: unknown command '$command' (allowed: run, train, fig2, fig3," \
        "table3, all, report)" >&2; exit 2 ;;

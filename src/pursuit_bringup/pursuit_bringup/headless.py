@@ -2,20 +2,26 @@
 
 The same options as ``run_pursuit.sh``; ``--json`` prints the summary (the schema of
 ``summary.json``), ``--out DIR`` also writes ``summary.json``, ``episode.json`` (the
-per-tick log) and ``episode.png`` there.
+per-tick log) and ``episode.png`` there, once the episode has ended: all three or none
+(Ctrl-C or SIGTERM stops the run in one line, exit status 130, and leaves none).
+A Q-learning policy trained in another setting (map, team sizes, strategy: its
+``training`` record) is used, with one warning line naming the differences.
 """
 
 from __future__ import annotations
 
 import json
+import signal
 import sys
 from pathlib import Path
 
-from pursuit_sim.atomic_file import unwritable
+from pursuit_sim.atomic_file import unwritable, write_text_atomic
 from pursuit_sim.summary import write_summary
 
 from .episode import HeadlessEpisode
-from .options import parse_run_args
+from .options import OPTION_OF_FIELD, parse_run_args
+
+PROG = "experiment.sh run"
 
 
 def _extra_options(parser) -> None:
@@ -55,23 +61,93 @@ def _bad_out(out: str | None) -> str | None:
     return unwritable(folder)
 
 
+def setting_warning(episode: HeadlessEpisode) -> str | None:
+    """One line naming where the run's setting differs from the one its policy was
+    trained in (None: no policy, or the same setting, or a file that records none)."""
+    motion, config = episode.motion, episode.config
+    if motion is None:
+        return None
+    differences = motion.policy.setting_differences(config.to_dict()["world"],
+                                                    config.coordinator.strategy)
+    if not differences:
+        return None
+    from pursuit_predator.qlearning.loader import resolve_policy
+
+    def shown(value) -> str:
+        return ",".join(str(v) for v in value) if isinstance(value, list) else str(value)
+
+    items = "; ".join(f"{OPTION_OF_FIELD.get(key, key)} {shown(trained)}, here {shown(now)}"
+                      for key, trained, now in differences)
+    path = resolve_policy(config.motion, config.policy_file)
+    return (f"warning: the {config.motion} policy {path} was trained in another setting "
+            f"({items}); using it anyway")
+
+
+def write_outputs(episode: HeadlessEpisode, summary: dict, out: Path) -> None:
+    """``OUTPUTS`` into ``out``, which holds none of them (``_bad_out``): all three, or,
+    on any failure or interrupt while writing, none (those written are removed)."""
+    try:
+        write_summary(summary, out / "summary.json")
+        write_text_atomic(out / "episode.json", json.dumps(episode.log.to_dict()) + "\n")
+        from .figures import plot_log
+
+        plot_log(episode.log, out / "episode.png", summary)
+    except BaseException:
+        for name in OUTPUTS:
+            (out / name).unlink(missing_ok=True)
+        raise
+
+
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
+class _Stage:
+    """How far the run got, for the interrupt's line."""
+
+    episode: HeadlessEpisode | None = None
+    writing = False
+
+    def where(self) -> str:
+        if self.episode is None:
+            return "before the first tick"
+        m, w = self.episode.metrics, self.episode.config.world
+        if self.writing:
+            return f"while writing the outputs (the episode had ended at tick {m.ticks})"
+        return f"at tick {m.ticks} of {w.max_ticks}"
+
+
 def main(argv: list[str] | None = None) -> int:
-    args, config = parse_run_args("experiment.sh run", argv, _extra_options)
+    previous = signal.signal(signal.SIGTERM, _interrupt)  # a kill stops as Ctrl-C does
+    stage = _Stage()
+    try:
+        return _main(argv, stage)
+    except KeyboardInterrupt:
+        fresh = "\n" if sys.stderr.isatty() else ""  # ends a terminal's progress line
+        print(f"{fresh}{PROG}: interrupted {stage.where()}; no summary, nothing written",
+              file=sys.stderr)
+        return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv: list[str] | None, stage: _Stage) -> int:
+    args, config = parse_run_args(PROG, argv, _extra_options)
     refused = _bad_out(args.out)
     if refused:
-        print(f"experiment.sh run: --out: {refused}", file=sys.stderr)
+        print(f"{PROG}: --out: {refused}", file=sys.stderr)
         return 2
-    episode = HeadlessEpisode(config)
+    episode = stage.episode = HeadlessEpisode(config)
+    warning = setting_warning(episode)
+    if warning:
+        print(f"{PROG}: {warning}", file=sys.stderr)
     summary = episode.run(_progress(sys.stderr))
     if sys.stderr.isatty():
         sys.stderr.write("\n")
     if args.out:
-        out = Path(args.out)
-        write_summary(summary, out / "summary.json")
-        (out / "episode.json").write_text(json.dumps(episode.log.to_dict()) + "\n")
-        from .figures import plot_log
-
-        plot_log(episode.log, out / "episode.png", summary)
+        stage.writing = True
+        write_outputs(episode, summary, Path(args.out))
+        stage.writing = False
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
