@@ -176,3 +176,57 @@ def test_an_interval_says_when_bca_fell_back_to_percentile(monkeypatch):
     assert gain.text().endswith("(percentile bootstrap: BCa undefined here)")
     monkeypatch.undo()
     assert statistics.percent_improvement([1, 2, 3, 4], [2, 3, 4, 6], True).note == ""
+
+
+def test_comparisons_on_too_few_seeds_get_no_verdict(tmp_path):
+    """A paired bootstrap over 2 seeds has 3 distinct resamples: a --quick run's
+    intervals decide nothing, and the report says so instead of yes or no."""
+    from pursuit_bringup.experiments.statistics import MIN_PAIRS
+
+    few = "too few seeds (2) for a verdict"
+    assert direction(Interval(-5.8, -11.1, -3.0, 2)) == few  # was "no (the opposite...)"
+    assert size(Interval(20, 10, 30, 2), 18) == few
+    assert direction(Interval(5, 1, 9, MIN_PAIRS)) == "yes"
+    rows = fake_rows(seeds=2)
+    text = write_report(tmp_path / "report.md", RunInfo([RUN]), rows, "A: test",
+                        analysis.fig2(rows), analysis.fig3(rows),
+                        analysis.table3(rows)).read_text()
+    lines = text.splitlines()
+    assert lines[2].startswith("**Too few seeds for a verdict:** comparisons here rest on "
+                               "as few as 2 seeds (fewer than 10")
+    claims = [line for line in lines if line.startswith("| ") and (
+        "claim" not in line) and any(k in line for k in (
+            "better than", "holistic", "differs little", "least time", "the worst",
+            "higher pursuit benefit"))]
+    assert len(claims) == 9 and all(line.endswith(f"| {few} |") for line in claims), claims
+    assert "significant" not in text and "| yes |" not in text and "| no |" not in text
+    many = write_report(tmp_path / "many.md", RunInfo([RUN]), fake_rows(), "A: test",
+                        analysis.fig2(fake_rows()), None, None).read_text()
+    assert "Too few seeds" not in many and "too few seeds" not in many
+
+
+def test_a_damaged_csv_row_is_named_by_file_row_and_cell(tmp_path):
+    from pursuit_bringup.experiments.cli import render
+    from pursuit_bringup.experiments.runner import write_csv
+
+    rows = [r for r in fake_rows(seeds=2) if r["experiment"] == "table3"]
+    path = tmp_path / "table3.csv"
+    write_csv(rows, path)
+    assert render(tmp_path).is_file()
+    good = path.read_text()
+    path.write_text(good + "junk\n")
+    with pytest.raises(ValueError) as caught:
+        render(tmp_path)
+    assert str(caught.value) == (f"{path}: row 7 after the header: experiment is 'junk', "
+                                 "not 'table3'")
+    lines = good.splitlines()
+    lines[2] = lines[2].replace(",4,", ",x,", 1)  # n_evaders of the second row
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ValueError, match=r"table3.csv: row 2 after the header: n_evaders "
+                                         r"is 'x', not a whole number$"):
+        render(tmp_path)
+    lines = good.splitlines()
+    lines[3] = lines[3].replace(",False,", ",,", 1)
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ValueError, match=r"row 3 after the header: censored is empty"):
+        render(tmp_path)

@@ -15,6 +15,7 @@ folder share one report.
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import sys
@@ -178,6 +179,7 @@ def render(out: Path) -> Path:
         if not mine or missing:
             raise ValueError(f"{out / experiment}.csv: no rows or missing columns "
                              f"{', '.join(missing)}")
+        check_rows(out / f"{experiment}.csv", experiment, mine)
         rows += mine
         results[experiment] = getattr(analysis, experiment)(mine)
     if results["fig2"] is not None:
@@ -188,6 +190,45 @@ def render(out: Path) -> Path:
         figures.plot_table3(results["table3"], out / "table3.png")
     return write_report(out / "report.md", RunInfo(runs), rows, label, results["fig2"],
                         results["fig3"], results["table3"])
+
+
+# The CSV's numeric columns (runner.COLUMNS): whole numbers, other numbers, and the one
+# that is empty for an episode without a capture.
+WHOLE = ("seed", "n_evaders", "max_ticks", "capture_time", "ticks", "n_captures",
+         "predator_moves", "invalid_actions")
+REAL = ("total_reward", "pursuit_benefit")
+OPTIONAL = ("mean_sighting_to_capture",)
+
+
+def check_rows(path: Path, experiment: str, rows: list[dict]) -> None:
+    """A ValueError naming the file, the row (1: the first after the header) and the
+    cell of the first row the analysis could not use (a hand-edited or damaged CSV)."""
+    for number, row in enumerate(rows, start=1):
+        where = f"{path}: row {number} after the header"
+        if row["experiment"] != experiment:
+            raise ValueError(f"{where}: experiment is {row['experiment']!r}, not "
+                             f"{experiment!r}")
+        for column in (*WHOLE, *REAL, *OPTIONAL):
+            value = row[column]
+            try:
+                number_value = float(value)
+            except (TypeError, ValueError):
+                number_value = math.nan
+            if math.isnan(number_value) and column in OPTIONAL:
+                continue
+            if not math.isfinite(number_value) or (
+                    column in WHOLE and not number_value.is_integer()):
+                kind = "a whole number" if column in WHOLE else "a number"
+                shown = "empty" if _empty(value) else repr(value)
+                raise ValueError(f"{where}: {column} is {shown}, not {kind}")
+        censored = row["censored"]  # strings when another row's cell is not a bool
+        if censored not in (True, False, "True", "False"):
+            shown = "empty" if _empty(censored) else repr(censored)
+            raise ValueError(f"{where}: censored is {shown}, not True or False")
+
+
+def _empty(value) -> bool:
+    return value is None or (isinstance(value, float) and math.isnan(value))
 
 
 def _settings_lines(s: Settings, experiments: list[str]) -> dict[str, object]:
@@ -222,6 +263,10 @@ def main(argv: list[str] | None = None) -> int:
         except ValueError as error:
             print(f"{p.prog}: {error}", file=sys.stderr)
             return 2
+        except KeyboardInterrupt:
+            print(f"\n{p.prog}: interrupted; the CSVs in {args.out} are untouched, the same "
+                  "command redraws the figures and report.md from them", file=sys.stderr)
+            return 130
         return 0
     # By default under the checkout's runs/, as run_pursuit.sh's, from any directory.
     out = Path(args.out) if args.out else \

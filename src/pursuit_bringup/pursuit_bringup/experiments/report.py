@@ -5,7 +5,9 @@ A claim about a direction ("A is better", "association rules are fastest") holds
 the paired 95% interval of the difference lies on the claimed side of zero; when the
 point estimate is on that side but the interval crosses zero it is "not shown"; the
 other way round it is "no". A claimed size (18%) holds when it lies inside our
-interval. Censored episodes are counted in every table.
+interval. A comparison over fewer than ``MIN_PAIRS`` (10) seeds gets no verdict: "too
+few seeds (n) for a verdict" (``statistics``: why 10), and the report says so at its
+top. Censored episodes are counted in every table.
 """
 
 from __future__ import annotations
@@ -14,9 +16,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from pursuit_sim.atomic_file import write_text_atomic
+
 from .analysis import Arm, Fig2, Fig3, Table3
 from .conditions import FIG3_STRATEGIES
-from .statistics import Interval
+from .statistics import MIN_PAIRS, Interval
 
 PAPER_GAIN = 18.0
 PAPER_THREE = ("random", "cbr", "association")
@@ -30,8 +34,15 @@ class RunInfo:
     runs: list[dict] = field(default_factory=list)
 
 
+def too_few(n: int) -> str | None:
+    """The verdict of a comparison over ``n`` seeds when they are too few for one."""
+    return f"too few seeds ({n}) for a verdict" if n < MIN_PAIRS else None
+
+
 def direction(better: Interval) -> str:
     """Verdict on "better" given an interval of (how much better), > 0 meaning better."""
+    if too_few(better.n):
+        return too_few(better.n)
     if better.low > 0:
         return "yes"
     if better.high < 0:
@@ -42,6 +53,8 @@ def direction(better: Interval) -> str:
 def size(gain: Interval, claimed: float) -> str:
     """Verdict on a claimed gain: "yes" only when the interval holds the claim and
     excludes no gain at all; an interval holding both cannot tell them apart."""
+    if too_few(gain.n):
+        return too_few(gain.n)
     if gain.contains(claimed) and gain.contains(0.0):
         return f"not shown ({claimed:g}% is inside our interval, and so is 0%)"
     if gain.contains(claimed):
@@ -93,7 +106,8 @@ def fig2_section(r: Fig2, a_label: str) -> list[str]:
         _row("capture time differs little between experiments, much between A and B "
              "(read: abs(mean A - mean B) > each one's sd)",
              f"A - B = {r.capture_time_difference.value:.1f} ticks, larger sd {sd:.1f}",
-             r.capture_time_difference.text(1), "yes" if spread_holds else "no"),
+             r.capture_time_difference.text(1),
+             too_few(r.capture_time_difference.n) or ("yes" if spread_holds else "no")),
         ""]
     return out
 
@@ -116,7 +130,8 @@ def fig3_section(r: Fig3) -> list[str]:
             *_head("evaders", "fastest / slowest (means)", "cbr - association",
                    "random - association", "random - cbr", "hungarian - association",
                    "association fastest", "random slowest")]
-    fastest_held = slowest_held = 0
+    fastest_held = slowest_held = fastest_by_mean = slowest_by_mean = 0
+    few = None  # the verdict of every row when the seeds are too few
     for n in r.evaders:
         arms = {s: r.arms[(s, n)] for s in FIG3_STRATEGIES}
         fast, slow = _best(arms, PAPER_THREE)
@@ -125,19 +140,26 @@ def fig3_section(r: Fig3) -> list[str]:
         slow_ok = slow == "random" and all(rand[s].low > 0 for s in ("cbr", "association"))
         fastest_held += fast_ok
         slowest_held += slow_ok
+        fastest_by_mean += fast == "association"
+        slowest_by_mean += slow == "random"
+        few = few or too_few(min(i.n for i in (*vs_assoc.values(), *rand.values())))
         out.append(_row(n, f"{fast} / {slow}", vs_assoc["cbr"].text(1),
                         vs_assoc["random"].text(1), rand["cbr"].text(1),
                         vs_assoc["hungarian"].text(1),
-                        _verdict(fast_ok, fast == "association"),
-                        _verdict(slow_ok, slow == "random")))
+                        few or _verdict(fast_ok, fast == "association"),
+                        few or _verdict(slow_ok, slow == "random")))
     k = len(r.evaders)
+    fastest = f"fastest by mean at {fastest_by_mean}" if few else \
+        f"significantly fastest at {fastest_held}"
+    slowest = f"slowest by mean at {slowest_by_mean}" if few else \
+        f"significantly slowest at {slowest_held}"
     out += ["", *_head("paper's claim", "ours", "holds"),
-            _row("association rules take the least time",
-                 f"significantly fastest at {fastest_held} of {k} evader counts",
-                 "yes" if fastest_held == k else ("partly" if fastest_held else "no")),
-            _row("random selection is the worst",
-                 f"significantly slowest at {slowest_held} of {k} evader counts",
-                 "yes" if slowest_held == k else ("partly" if slowest_held else "no")),
+            _row("association rules take the least time", f"{fastest} of {k} evader counts",
+                 few or ("yes" if fastest_held == k else
+                         ("partly" if fastest_held else "no"))),
+            _row("random selection is the worst", f"{slowest} of {k} evader counts",
+                 few or ("yes" if slowest_held == k else
+                         ("partly" if slowest_held else "no"))),
             ""]
     return out
 
@@ -184,8 +206,26 @@ def censored_section(rows: Sequence[dict]) -> list[str]:
     return out
 
 
-def header(info: RunInfo) -> list[str]:
+def fewest_seeds(fig2: Fig2 | None, fig3: Fig3 | None, table3: Table3 | None) -> int | None:
+    """The fewest seeds any of the report's comparisons rests on (None: none made)."""
+    counts = []
+    if fig2 is not None:
+        counts.append(fig2.capture_time_difference.n)
+    if fig3 is not None:
+        counts += [i.n for d in (*fig3.against_association.values(),
+                                 *fig3.random_against.values()) for i in d.values()]
+    if table3 is not None:
+        counts += [i.n for pair in table3.against_greedy.values() for i in pair]
+    return min(counts) if counts else None
+
+
+def header(info: RunInfo, fewest: int | None = None) -> list[str]:
     out = ["# Reproducing the paper's Simulation section", ""]
+    if fewest is not None and fewest < MIN_PAIRS:
+        out += [f"**Too few seeds for a verdict:** comparisons here rest on as few as "
+                f"{fewest} seeds (fewer than {MIN_PAIRS}; `--quick` runs 2): those say so "
+                "instead of yes or no, and their numbers are a first look, not evidence.",
+                ""]
     if info.runs:
         out += ["The runs that made these files (wall times on a 2-core machine; "
                 "other work may have shared it):", ""]
@@ -204,7 +244,7 @@ def header(info: RunInfo) -> list[str]:
 
 def write_report(path: Path, info: RunInfo, rows: Sequence[dict], a_label: str,
                  fig2: Fig2 | None, fig3: Fig3 | None, table3: Table3 | None) -> Path:
-    lines = header(info)
+    lines = header(info, fewest_seeds(fig2, fig3, table3))
     if fig2 is not None:
         lines += fig2_section(fig2, a_label) + ["![Fig. 2](fig2.png)", ""]
     if fig3 is not None:
@@ -212,6 +252,4 @@ def write_report(path: Path, info: RunInfo, rows: Sequence[dict], a_label: str,
     if table3 is not None:
         lines += table3_section(table3) + ["![Table 3](table3.png)", ""]
     lines += censored_section(rows)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text("\n".join(lines).rstrip() + "\n")
-    return path
+    return write_text_atomic(path, "\n".join(lines).rstrip() + "\n")

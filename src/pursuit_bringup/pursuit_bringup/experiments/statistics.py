@@ -8,6 +8,12 @@
 - A censored episode's capture time is the tick limit (a lower bound of the true
   time): it stays in every mean, so a mean with censored episodes understates the
   true mean, and every table counts them.
+- A comparison over fewer than ``MIN_PAIRS`` seeds gets no verdict in the report (its
+  interval is still shown). A paired bootstrap over n seeds has C(2n - 1, n) distinct
+  resamples: 3 for 2 seeds (a ``--quick`` run), 126 for 5, 92,378 for 10, the first
+  count above the 9,999 resamples drawn; and Student's t factor, 12.7 at 2 seeds and
+  2.78 at 5, is 2.26 at 10, within 15% of the normal 1.96, so the interval no longer
+  rests mostly on a guessed spread.
 """
 
 from __future__ import annotations
@@ -21,6 +27,7 @@ import numpy as np
 from scipy import stats
 
 CONFIDENCE = 0.95
+MIN_PAIRS = 10  # fewest seeds a comparison needs for a verdict (module docstring)
 BOOTSTRAP_RESAMPLES = 9999
 BOOTSTRAP_SEED = 20090601
 
