@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import time
@@ -31,6 +32,43 @@ def leftovers(marker: str) -> list[str]:
     return [line for line in result.stdout.splitlines() if "pgrep" not in line]
 
 
+def quiet_logs(out: Path) -> list[str]:
+    """Lines of the run's logs that a normal end must not leave: tracebacks, and the
+    world's warnings about writers that left once the episode was over."""
+    bad = ("[FATAL]", "Traceback", "writer is gone")
+    return [f"{log.name}: {line}" for log in sorted((out / "logs").glob("*.log"))
+            for line in log.read_text(errors="replace").splitlines()
+            if any(b in line for b in bad)]
+
+
+def start_run(out: Path, options: list[str]) -> subprocess.Popen:
+    return subprocess.Popen([str(ROOT / "scripts" / "run_pursuit.sh"), *options, "--out",
+                             str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+
+
+def wait_for_tick_0(process: subprocess.Popen, out: Path, timeout: float = 120.0) -> None:
+    world_log = out / "logs" / "world.log"
+    deadline, started = time.monotonic() + timeout, False
+    while not started and time.monotonic() < deadline and process.poll() is None:
+        started = world_log.exists() and "tick 0" in world_log.read_text(errors="replace")
+        time.sleep(0.1)
+    assert started, "the world never reached tick 0"
+
+
+def pid_of(out: Path, node: str) -> int:
+    """The process of one node of the run in ``out`` (``predator_2``, ``recorder``): the
+    scripts exec the node's executable, so it is the one the launcher started."""
+    executable = "recorder_node" if node == "recorder" else "predator_node"
+    pattern = re.compile(rf"{executable} .*{re.escape(str(out))}.*"
+                         rf"{'' if node == 'recorder' else f'__ns:=/pursuit/{node}( |$)'}")
+    for line in leftovers(str(out)):
+        pid, _, command = line.partition(" ")
+        if pattern.search(command):
+            return int(pid)
+    raise AssertionError(f"no process of {node}: {leftovers(str(out))}")
+
+
 def _stop(process: subprocess.Popen) -> None:
     """A launcher a failed test left running: SIGTERM (it stops what it started), then
     SIGKILL."""
@@ -53,7 +91,9 @@ def test_run_pursuit_records_a_bag_and_matches_headless(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     _, config = parse_run_args("test", SMALL)
     assert comparable(summary) == comparable(run_headless(config))
+    assert "interrupted" not in summary
     assert (out / "episode.png").stat().st_size > 10_000
+    assert quiet_logs(out) == []
     topics = read_bag(out / "bag")
     for name in ("map", "world_state", "teams", "sightings", "attributes", "markers",
                  "predator_0/action", "predator_3/observation"):
@@ -70,28 +110,98 @@ def test_run_pursuit_records_a_bag_and_matches_headless(tmp_path):
     assert middleware["ROS_STATIC_PEERS"] is None
 
 
-def test_ctrl_c_stops_every_process_and_closes_the_bag(tmp_path):
+# Four robots after two type-IV evaders on the paper's map: one capture in 3000 ticks
+# (headless), so the episode is still on when a test stops it or kills a process.
+LONG = ["--predators", "4", "--evaders", "2", "--evader-types", "4,4", "--seed", "1"]
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_an_interrupt_ends_the_episode_and_stops_every_process(tmp_path, signum):
+    """Ctrl-C or SIGTERM: one line, exit status 130, no traceback (a handler that raised
+    surfaced inside rclpy 1 time in 4); the world ends the episode at a tick boundary,
+    so the bag is complete up to its final state, summary.json is the ticks played
+    (marked interrupted), and the nodes' logs are quiet."""
     out = tmp_path / "run"
-    process = subprocess.Popen([str(ROOT / "scripts" / "run_pursuit.sh"), *SMALL[:-2],
-                                "--ticks", "100000", "--evader-types", "4,4", "--out",
-                                str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               text=True)
-    world_log = out / "logs" / "world.log"
+    process = start_run(out, [*LONG, "--ticks", "100000"])
     try:
-        deadline, started = time.monotonic() + 120, False
-        while not started and time.monotonic() < deadline and process.poll() is None:
-            started = world_log.exists() and "tick 0" in world_log.read_text(errors="replace")
-            time.sleep(0.2)
-        assert started, "the world never reached tick 0"
+        wait_for_tick_0(process, out)
         time.sleep(1.0)  # some ticks into the pursuit
-        process.send_signal(signal.SIGINT)
+        process.send_signal(signum)
         stdout, stderr = process.communicate(timeout=60)
     finally:
         _stop(process)
+    name = signal.Signals(signum).name
     assert process.returncode == 130, stdout + stderr
-    assert "interrupted" in stderr
+    assert f"interrupted ({name})" in stderr and "Traceback" not in stderr, stderr
     assert leftovers(str(tmp_path)) == []
-    assert "/pursuit/world_state" in read_bag(out / "bag")
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["interrupted"] is True and 0 < summary["ticks"] < 100000
+    states = [m for _, m in read_bag(out / "bag")["/pursuit/world_state"]]
+    assert states[-1].finished and states[-1].tick == summary["ticks"]
+    assert "summary.json (interrupted: true), bag/ (complete, readable), episode.png" in stderr
+    assert quiet_logs(out) == []
+
+
+@pytest.mark.faults
+def test_a_robot_killed_mid_run_goes_offline_and_the_run_goes_on(tmp_path):
+    """SIGKILL to one robot's process: reported in one line, the run goes on to its end
+    without it (docs/reliability.md), summary.json lists it offline, and the exit status
+    is 3 (the episode ended, a process did not make it)."""
+    out = tmp_path / "run"
+    process = start_run(out, [*LONG, "--ticks", "150"])
+    try:
+        wait_for_tick_0(process, out)
+        time.sleep(0.3)
+        os.kill(pid_of(out, "predator_2"), signal.SIGKILL)
+        stdout, stderr = process.communicate(timeout=120)
+    finally:
+        _stop(process)
+    assert process.returncode == 3, stdout + stderr
+    assert re.search(r"predator_2 died \(signal 9\) at about tick \d+; the run goes on "
+                     r"without it", stderr), stderr
+    assert leftovers(str(tmp_path)) == []
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["offline_predators"] == [2] and "interrupted" not in summary
+    assert summary["ticks"] == 150 or summary["capture_time"] is not None  # its end
+    assert "offline predators [2]" in stdout and "exit status 3" in stdout, stdout
+    died = re.search(r"predator_2 died \(signal 9\) at about tick (\d+)", stderr)[1]
+    offline = next(e for e in summary["fault_events"] if e["event"] == "offline")
+    print(f"\nFIGURE run_pursuit.sh, robot 2 SIGKILLed at about tick {died}: offline at "
+          f"tick {offline['tick']}, the run went on to tick {summary['ticks']}, exit status 3")
+    assert (out / "episode.png").exists() and (out / "bag" / "metadata.yaml").exists()
+
+
+@pytest.mark.faults
+def test_a_killed_recorder_costs_the_bag_only(tmp_path):
+    """SIGKILL to the recorder: the run goes on and writes summary.json and episode.png
+    (from a headless re-run, its trajectory hash checked), and the final lines say the
+    bag is lost and where the part it wrote is (readable up to its last flush)."""
+    out = tmp_path / "run"
+    process = start_run(out, [*LONG, "--ticks", "150"])
+    try:
+        wait_for_tick_0(process, out)
+        time.sleep(0.5)
+        os.kill(pid_of(out, "recorder"), signal.SIGKILL)
+        stdout, stderr = process.communicate(timeout=120)
+    finally:
+        _stop(process)
+    assert process.returncode == 3, stdout + stderr
+    assert "recorder died (signal 9)" in stderr, stderr
+    assert leftovers(str(tmp_path)) == []
+    assert json.loads((out / "summary.json").read_text())["offline_predators"] == []
+    assert (out / "episode.png").stat().st_size > 10_000
+    assert not (out / "bag").exists()
+    found = re.search(r"no complete bag: the recorder died \(signal 9\) at about tick \d+; "
+                      r"what it wrote up to its last flush is in (\S+) \((\d+) bytes, "
+                      r"(\d+) messages readable\)", stdout)
+    assert found, stdout
+    partial, size, readable = Path(found[1]), int(found[2]), int(found[3])
+    assert partial.stat().st_size == size > 0 and readable > 0
+    assert partial.is_relative_to(out) and partial.suffix == ".mcap"
+    died = re.search(r"recorder died \(signal 9\) at about tick (\d+)", stderr)[1]
+    print(f"\nFIGURE run_pursuit.sh, recorder SIGKILLed at about tick {died}: {readable} "
+          f"messages readable from the {size} B it left; summary.json and episode.png "
+          f"written")
 
 
 def test_a_graph_past_localhost_reach_discovers_every_robot(tmp_path):

@@ -2,9 +2,13 @@
 
 Every node is started through its script in ``scripts/`` (which runs ``ros2 run`` when
 a ``ros2`` command exists, else the installed executable), each in a process group of
-its own with its output in ``logs/<name>.log``. ``stop_all`` interrupts, then
-terminates, then kills, so a run never leaves a process behind, even when it is itself
-interrupted.
+its own with its output in ``logs/<name>.log``. ``stop_all`` terminates, then
+interrupts, then kills, so a run never leaves a process behind, even when it is itself
+interrupted. SIGTERM comes first: rclpy turns it into a shutdown of the node's context,
+while SIGINT raises KeyboardInterrupt inside whatever callback runs (a "[FATAL]
+Exception in ... callback" traceback in the node's log; measured with the harness of
+``docs/reliability.md``: SIGINT to a busy robot, 2 tracebacks in 3 runs; SIGTERM, none in
+3).
 """
 
 from __future__ import annotations
@@ -61,9 +65,11 @@ class ProcessGroup:
         """Members that exited with an error status."""
         return [m for m in self.members if not m.running and m.process.returncode not in (0,)]
 
+    STOP_SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGKILL)
+
     def stop_all(self, grace: float = 5.0) -> None:
-        """SIGINT, then SIGTERM, then SIGKILL, each after ``grace`` seconds at most."""
-        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+        """SIGTERM, then SIGINT, then SIGKILL, each after ``grace`` seconds at most."""
+        for sig in self.STOP_SIGNALS:
             alive = [m for m in self.members if m.running]
             if not alive:
                 return

@@ -6,16 +6,27 @@ teams) from a small monitor node, and when the world ends the episode stops ever
 process it started (also on Ctrl-C, SIGTERM or an error). The run folder
 ``runs/<timestamp>/`` gets ``bag/``, ``summary.json``, ``episode.png``, ``params.yaml``
 and ``logs/``; ``runs/latest`` points at it.
+
+The world owns the episode: its death ends the run. A robot, the coordinator or the
+recorder that dies mid-run is reported in one line and the run goes on (the world marks
+a dead robot offline, keeps a dead coordinator's last teams); the final lines name what
+died and what it cost, and the exit status says so (``EXIT_STATUSES``). Ctrl-C or
+SIGTERM asks the world to end the episode at the next tick boundary, so every node
+stops as at a normal end, the bag is complete and ``summary.json`` is the played part,
+marked ``"interrupted": true``; a second signal, or a world that does not end in time,
+stops every process at once.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import signal
 import sys
 import threading
 import time
+from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 from typing import NoReturn
@@ -34,14 +45,36 @@ from .dds_profiles import (
 )
 from .launch_processes import ProcessGroup
 from .options import parse_run_args
-from .params_file import group_timeouts, node_parameters, startup_timeout, write_params_file
+from .params_file import (
+    NESTED_TIMEOUTS,
+    group_timeouts,
+    node_parameters,
+    startup_timeout,
+    write_params_file,
+)
 from .ros_progress import ProgressLine
 from .run_config import RunConfig
 
 PREFIX = "/pursuit"
 
 
+EXIT_STATUSES = """exit status:
+  0    the episode ran to its end; summary.json, episode.png and bag/ written
+  1    the run failed: the world died, a process died before tick 0, no end
+       within --timeout, or the world wrote no summary (the last lines say why)
+  2    a bad option, or another pursuit's world on this ROS_DOMAIN_ID
+  3    the episode ran to its end and summary.json is written, but a process
+       (a robot, the coordinator or the recorder) ended before it: the final
+       lines name it and what it cost (offline robots, a lost bag)
+  130  interrupted (Ctrl-C, SIGTERM): the episode was ended at a tick boundary;
+       summary.json of the ticks played ("interrupted": true) if it had begun"""
+STATUS_ENDED_EARLY = 3
+STATUS_INTERRUPTED = 130
+
+
 def _extra_options(parser) -> None:
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
+    parser.epilog = EXIT_STATUSES
     parser.add_argument("--out", default=None,
                         help="run folder (default runs/<timestamp> under the repo)")
     parser.add_argument("--timeout", type=positive_number, default=None,
@@ -188,12 +221,52 @@ def _write_middleware(folder: Path, env: dict[str, str]) -> None:
     (folder / MIDDLEWARE_FILE).write_text(json.dumps(middleware_record(env), indent=2) + "\n")
 
 
-class Interrupted(Exception):
-    pass
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
-def _raise_interrupt(signum, frame):
-    raise Interrupted(signal.Signals(signum).name)
+class Signals:
+    """The launcher's SIGINT and SIGTERM handler: it notes the signal, nothing more, and
+    the main loop looks. (An exception raised from a handler surfaces wherever the main
+    thread is, inside rclpy's C++ too, where it became a RuntimeError traceback.)"""
+
+    def __init__(self) -> None:
+        self.received: list[str] = []
+
+    def __call__(self, signum, _frame) -> None:
+        self.received.append(signal.Signals(signum).name)
+
+    def __bool__(self) -> bool:
+        return bool(self.received)
+
+    @property
+    def first(self) -> str:
+        return self.received[0]
+
+
+@dataclass
+class Ended:
+    """A process of the run that ended before the world did."""
+
+    name: str
+    status: int  # Popen's returncode: negative for a signal
+    tick: int | None  # the latest tick the progress line had seen; None before tick 0
+
+    def how(self) -> str:
+        if self.status < 0:
+            return f"died (signal {-self.status})"
+        return f"exited with status {self.status}"
+
+    def when(self) -> str:
+        return "before tick 0" if self.tick is None else f"at about tick {self.tick}"
+
+    def cost(self) -> str:
+        if self.name == "coordinator":
+            return "the run goes on with the last teams"
+        if self.name == "recorder":
+            return "the run goes on without a recording (the bag will be incomplete)"
+        if self.name.startswith("predators_"):
+            return "the run goes on without its robots"
+        return "the run goes on without it"
 
 
 def run(argv: list[str] | None = None) -> int:
@@ -219,35 +292,52 @@ def run(argv: list[str] | None = None) -> int:
     restore = _set_environ({k: env[k] for k in DISCOVERY_KEYS if k in env})
     _write_middleware(folder, env)
     group = ProcessGroup(folder / "logs", env)
-    previous = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
-    progress = ProgressLine(config, sys.stdout, view=args.view)
-    status, beside = 1, False
+    # Noted, never raised, until run() returns: a second Ctrl-C cannot cut the shutdown
+    # or the writing of the outputs short (it stops a graceful end at once, below).
+    signals = Signals()
+    previous = {s: signal.signal(s, signals) for s in STOP_SIGNALS}
     try:
-        beside = progress.another_world()
-        if not beside:
-            _announce(config, folder, note)
-            pace = START_PACE if participants > LOCALHOST_REACH else 0.0
-            for name, command in commands:
-                group.start(name, command)
-                time.sleep(pace)
-            world = group.members[-1]
-            status = _watch(group, world, progress, timeout)
-    except Interrupted as why:
-        print(f"\nrun_pursuit: interrupted ({why}); stopping every process", file=sys.stderr)
-        status = 130
+        progress = ProgressLine(config, sys.stdout, view=args.view)
+        status, beside, ended = None, False, []  # status: None until the world is watched
+        try:
+            beside = progress.another_world()
+            if not beside and not signals:
+                _announce(config, folder, note)
+                pace = START_PACE if participants > LOCALHOST_REACH else 0.0
+                for name, command in commands:
+                    if signals:
+                        break
+                    group.start(name, command)
+                    time.sleep(pace)
+                if not signals:
+                    status = _watch(group, progress, timeout, signals, ended, summary_path)
+            # A signal after the world ended the episode changes nothing: the outputs follow.
+            interrupted = signals.first if signals and status in (None, STATUS_INTERRUPTED) \
+                else None
+            if status is None:
+                status = 1  # not watched: another world, or an interrupt (below)
+            if interrupted:
+                status = STATUS_INTERRUPTED
+                progress.say(f"run_pursuit: interrupted ({interrupted}); ending the episode "
+                             f"at this tick, then stopping every process")
+                world_wait = timeouts.get("action", NESTED_TIMEOUTS["action"]) + WORLD_END_GRACE
+                _end_episode(group, signals, summary_path, world_wait)
+        finally:
+            closed = _stop_everything(group, progress)
+            restore()
+        if beside:
+            status = _refuse_beside_another(folder, ours=args.out is None)
+        elif interrupted and not group.members:
+            print(f"run_pursuit: interrupted ({interrupted}) before any process started; "
+                  f"nothing but the parameters in {folder}", file=sys.stderr)
+        else:
+            status = _finish(folder, status, summary_path, record=record, config=config,
+                             ended=ended, interrupted=interrupted)
+            if args.out is None:  # runs/latest follows the default run folders only
+                _link_latest(folder)
     finally:
-        for sig in previous:  # a second Ctrl-C must not cut the shutdown short
-            signal.signal(sig, signal.SIG_IGN)
-        closed = _stop_everything(group, progress)
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-        restore()
-    if beside:
-        status = _refuse_beside_another(folder, ours=args.out is None)
-    else:
-        status = _finish(folder, status, summary_path, group, record=record)
-        if args.out is None:  # runs/latest follows the default run folders only
-            _link_latest(folder)
     if not closed:  # leaving now: a deadlocked DDS participant could also hang the exit
         sys.stdout.flush()
         sys.stderr.flush()
@@ -310,53 +400,236 @@ def _close_within(close, seconds: float) -> bool:
     return False
 
 
-def _watch(group: ProcessGroup, world, progress, timeout: float) -> int:
+def _watch(group: ProcessGroup, progress, timeout: float, signals: Signals,
+           ended: list[Ended], summary_path: Path) -> int:
+    """Until the world exits, a signal or the timeout: 0 when the world ended the episode.
+
+    A process other than the world that ends before the episode does is reported in one
+    line and added to ``ended``; the run goes on (``docs/reliability.md``: a dead robot
+    goes offline, a dead coordinator leaves the last teams), except before tick 0, when
+    it is a start-up failure (a bad parameter, a missing build) and ends the run. (After
+    the final state the robots, the coordinator and the recorder exit by themselves
+    while the world lingers: no news.)"""
+    world = group.members[-1]
     deadline = time.monotonic() + timeout
+    noted: set[str] = set()
     while world.running:
+        if signals:
+            return STATUS_INTERRUPTED
         progress.poll(timeout=0.1)
-        broken = [m for m in group.failed() if m is not world]
-        if broken:
-            first = broken[0]
-            print(f"\nrun_pursuit: {first.name} exited with status {first.process.returncode}:"
-                  f"\n{group.last_lines(first)}", file=sys.stderr)
-            return 1
+        for member in group.members:
+            if member is world or member.running or member.name in noted:
+                continue
+            progress.poll()  # the final state may be on its way: an exit then is no news
+            if progress.finished or summary_path.exists():
+                break
+            noted.add(member.name)
+            gone = Ended(member.name, member.process.returncode, progress.latest_tick)
+            if gone.tick is None:
+                progress.say(f"run_pursuit: {gone.name} {gone.how()} before tick 0:\n"
+                             f"{group.last_lines(member)}")
+                return 1
+            ended.append(gone)
+            progress.say(f"run_pursuit: {gone.name} {gone.how()} {gone.when()}; "
+                         f"{gone.cost()}")
         if time.monotonic() > deadline:
-            print(f"\nrun_pursuit: no end after {timeout:g} s; stopping (see logs/)",
-                  file=sys.stderr)
+            progress.say(f"run_pursuit: no end after {timeout:g} s; stopping (see logs/)")
             return 1
     progress.poll()
     if world.process.returncode != 0:
-        print(f"\nrun_pursuit: the world exited with status {world.process.returncode}:\n"
-              f"{group.last_lines(world)}", file=sys.stderr)
+        progress.say(f"run_pursuit: the world exited with status "
+                     f"{world.process.returncode}:\n{group.last_lines(world)}")
         return 1
-    _wait_for_recorder(group)
+    _wait_for(group, "recorder")
     return 0
 
 
-def _wait_for_recorder(group: ProcessGroup, grace: float = 10.0) -> None:
+WORLD_END_GRACE = 5.0  # s past its action timeout for the world to end the episode
+REST_END_GRACE = 10.0  # s for the others to stop by themselves after the final state
+
+
+def _end_episode(group: ProcessGroup, signals: Signals, summary_path: Path,
+                 world_wait: float) -> None:
+    """Ctrl-C or SIGTERM: ask the world to end the episode (SIGTERM: it finishes the open
+    tick, publishes the final state and writes summary.json; SIGTERM rather than SIGINT,
+    which is a KeyboardInterrupt traceback in a world still importing its modules), then
+    give the others the time they take at a normal end (robots and coordinator exit on
+    the final state, the recorder closes the bag). Cut short by another signal;
+    ``stop_all`` does the rest."""
+    world = next((m for m in group.members if m.name == "world"), None)
+    if world is None or not world.running:
+        return
+    seen = len(signals.received)
+    world.signal(signal.SIGTERM)
+
+    def until(done, seconds: float) -> bool:
+        deadline = time.monotonic() + seconds
+        while not done() and time.monotonic() < deadline and len(signals.received) == seen:
+            time.sleep(0.05)
+        return done()
+
+    if until(lambda: not world.running, world_wait) and summary_path.exists():
+        until(lambda: not any(m.running for m in group.members), REST_END_GRACE)
+
+
+def _wait_for(group: ProcessGroup, name: str, grace: float = REST_END_GRACE) -> None:
     """The recorder closes its bag by itself after the final state; give it time."""
-    recorder = next((m for m in group.members if m.name == "recorder"), None)
+    member = next((m for m in group.members if m.name == name), None)
     deadline = time.monotonic() + grace
-    while recorder is not None and recorder.running and time.monotonic() < deadline:
+    while member is not None and member.running and time.monotonic() < deadline:
         time.sleep(0.05)
 
 
-def _finish(folder: Path, status: int, summary_path: Path, group: ProcessGroup,
-            record: bool) -> int:
-    if status == 0 and not summary_path.exists():
+# -- the final report ------------------------------------------------------------------
+def _read_summary(path: Path) -> dict | None:
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def partial_recordings(folder: Path) -> list[Path]:
+    """What an unfinished recording left: the files in ``BagWriter``'s hidden staging
+    folders (``.bag.*.recording``), which a recorder moves to ``bag/`` only on close."""
+    return sorted(f for d in folder.glob(".bag.*.recording") for f in d.rglob("*")
+                  if f.is_file())
+
+
+def readable_messages(path: Path) -> int | None:
+    """Messages the mcap library's stream reader reads from an unfinished MCAP file, up
+    to the cut (None without the library, which a real ROS install may lack)."""
+    try:
+        from mcap.exceptions import McapError
+        from mcap.records import Message
+        from mcap.stream_reader import StreamReader
+    except ImportError:
+        return None
+    count = 0
+    try:
+        with open(path, "rb") as data:
+            for record in StreamReader(data).records:
+                count += isinstance(record, Message)
+    except (McapError, ValueError, EOFError, OSError):
+        pass  # the cut: nothing after it was written
+    return count
+
+
+def _bag_report(folder: Path, record: bool, ended: list[Ended]) -> tuple[bool, str]:
+    """(a complete bag, the bag in words for the final lines)."""
+    if not record:
+        return False, "no bag (--no-record)"
+    if (folder / "bag" / "metadata.yaml").exists():
+        return True, "bag/ (complete, readable)"
+    recorder = next((e for e in ended if e.name == "recorder"), None)
+    why = (f"the recorder {recorder.how()} {recorder.when()}" if recorder
+           else "the recorder never closed it (see logs/recorder.log)")
+    parts = [f for f in partial_recordings(folder) if f.stat().st_size > 0]
+    if not parts:
+        return False, f"no bag: {why}, and it left nothing readable"
+    left = []
+    for part in parts:
+        messages = readable_messages(part) if part.suffix == ".mcap" else None
+        readable = "" if messages is None else f", {messages} messages readable"
+        left.append(f"{part} ({part.stat().st_size} bytes{readable})")
+    return False, (f"no complete bag: {why}; what it wrote up to its last flush is in "
+                   f"{', '.join(left)}: the mcap library's stream reader reads it, no "
+                   f"rosbag2 reader opens it")
+
+
+def _figure(folder: Path, summary: dict, complete_bag: bool, record: bool,
+            config: RunConfig) -> str | None:
+    """Draw episode.png: from the bag, or, when the bag is lost, from a headless re-run of
+    the same configuration if its trajectory is the run's (the hashes agree: no fault
+    changed it). The problem in one line, or None."""
+    from .figures import episode_figure_from_run, plot_log
+
+    if complete_bag or not record:
+        return episode_figure_from_run(folder, record)
+    from .episode import HeadlessEpisode
+
+    print("run_pursuit: the bag is lost: drawing episode.png from a headless re-run of "
+          "the same configuration", file=sys.stderr, flush=True)
+    try:
+        episode = HeadlessEpisode(config)
+        while episode.metrics.ticks < summary["ticks"] and not episode.done:
+            episode.step()
+    except Exception as error:  # the run's outputs are written: say it, no traceback
+        return f"episode.png not drawn: the headless re-run failed ({error})"
+    if episode.metrics.summary()["trajectory_hash"] != summary["trajectory_sha256"]:
+        return ("episode.png not drawn: the bag is lost and the run's trajectory is not the "
+                "headless one (its faults changed it)")
+    plot_log(episode.log, folder / "episode.png", summary)
+    return None
+
+
+def _finish(folder: Path, status: int, summary_path: Path, *, record: bool,
+            config: RunConfig, ended: list[Ended], interrupted: str | None) -> int:
+    """The final lines: the episode (ticks, captures, offline robots), what ended before
+    it, which outputs were written and which not, and why; the exit status."""
+    summary = _read_summary(summary_path)
+    if status == 0 and summary is None:
         print("run_pursuit: the world ended without writing summary.json", file=sys.stderr)
         status = 1
-    if status == 0:
-        from .figures import episode_figure_from_run
-
-        problem = episode_figure_from_run(folder, record)
-        if problem:
-            print(f"run_pursuit: {problem}", file=sys.stderr)
-        summary = json.loads(summary_path.read_text())
-        print(f"run_pursuit: {summary['ticks']} ticks, {summary['n_captures']} captures, "
-              f"capture_time {summary['capture_time']}, total reward "
-              f"{summary['total_reward']:g}; {summary_path}")
+    complete_bag, bag = _bag_report(folder, record, ended)
+    figure = None
+    if summary is not None and status in (0, STATUS_INTERRUPTED):
+        figure = _figure(folder, summary, complete_bag, record, config)
+    if status == 0 and not ended and (complete_bag or not record):
+        if figure:
+            print(f"run_pursuit: {figure}", file=sys.stderr)
+        print(f"run_pursuit: {_episode_words(summary)}; {summary_path}")
+        return 0
+    lines = []
+    if interrupted and summary is not None:
+        lines.append(f"interrupted ({interrupted}): {_episode_words(summary)}")
+    elif interrupted:
+        lines.append(f"interrupted ({interrupted}) before the episode's end: "
+                     f"{_no_summary_why(folder)}")
+    elif summary is not None:
+        lines.append(_episode_words(summary))
+    if ended:
+        lines.append("ended before the episode: " + "; ".join(
+            f"{e.name} {e.how()} {e.when()}" for e in ended))
+    written = [f"summary.json{' (interrupted: true)' if summary.get('interrupted') else ''}"
+               ] if summary is not None else []
+    missing = [] if summary is not None or interrupted else ["summary.json"]
+    if complete_bag:
+        written.append(bag)
+    else:
+        missing.append(bag)
+    if (folder / "episode.png").exists():
+        written.append("episode.png")
+    elif figure:
+        missing.append(figure)
+    elif summary is None:
+        missing.append("episode.png (no summary)")
+    lines.append(f"written: {', '.join(written) or 'none'} in {folder}")
+    if missing:
+        lines.append(f"not written: {'; '.join(missing)}")
+    if status == 0:  # the episode ran to its end, but not with every process
+        status = STATUS_ENDED_EARLY
+    lines.append(f"exit status {status}")
+    out = sys.stdout if status in (0, STATUS_ENDED_EARLY) else sys.stderr
+    for line in lines:
+        print(f"run_pursuit: {line}", file=out)
     return status
+
+
+def _episode_words(summary: dict) -> str:
+    offline = summary.get("offline_predators") or []
+    of = (f" of {summary['config']['world']['max_ticks']}" if summary.get("interrupted")
+          and "max_ticks" in summary.get("config", {}).get("world", {}) else "")
+    return (f"{summary['ticks']}{of} ticks, {summary['n_captures']} captures, capture_time "
+            f"{summary['capture_time']}, total reward {summary['total_reward']:g}"
+            + (f", offline predators {offline}" if offline else ""))
+
+
+def _no_summary_why(folder: Path) -> str:
+    log = folder / "logs" / "world.log"
+    text = log.read_text(errors="replace") if log.exists() else ""
+    if "tick 0" not in text:
+        return "it had not begun (no tick 0), so there is no summary.json"
+    return "the world did not end it in time (see logs/world.log): no summary.json"
 
 
 def main() -> None:

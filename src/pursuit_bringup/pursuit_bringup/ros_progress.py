@@ -10,6 +10,7 @@ so a piped run's output stays the plain progress lines.
 
 from __future__ import annotations
 
+import sys
 import time
 from typing import TextIO
 
@@ -40,6 +41,8 @@ class ProgressLine:
         self.frame = TerminalFrame(out)
         self._drawn = ""
         self.tick = 0
+        self.seen_state = False  # a world state has arrived: tick 0 has begun
+        self.finished = False  # the final world state has arrived: the episode is over
         self.captures = 0
         self.teams: dict[int, list[int]] = {}
         self._printed_tick = -1
@@ -67,7 +70,14 @@ class ProgressLine:
             self.executor.spin_once(timeout_sec=0.05)
         return False
 
+    @property
+    def latest_tick(self) -> int | None:
+        """The latest tick seen; None before the first world state."""
+        return self.tick if self.seen_state else None
+
     def _on_state(self, message: WorldState) -> None:
+        self.seen_state = True
+        self.finished = self.finished or bool(message.finished)
         self.tick = max(self.tick, message.tick)
         self.captures = max(self.captures, message.captures)
         if self.view and (self.state is None or message.tick >= self.state.tick):
@@ -95,6 +105,10 @@ class ProgressLine:
         teams = " ".join(f"E{e}:[{','.join(map(str, m))}]" for e, m in sorted(self.teams.items()))
         return (f"tick {self.tick}/{w.max_ticks} | captures {self.captures}/{w.n_evaders} | "
                 f"teams {teams or '-'}")
+
+    def say(self, text: str) -> None:
+        """One line on stderr below the progress line (on a terminal, off its line)."""
+        print(("\n" if self.tty or self.view else "") + text, file=sys.stderr, flush=True)
 
     def poll(self, timeout: float = 0.0) -> None:
         """Wait ``timeout`` s, take the latest state and teams, then redraw.
