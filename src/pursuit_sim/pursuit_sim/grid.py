@@ -74,10 +74,11 @@ class Grid:
         (a memoryview of the table: indexing gives a Python int) for every cell, and
         ``near_rows`` is the same rows, so no tick searches.
 
-        For one process that holds every robot (the headless runner): at 128 x 128 it
-        is 1 GiB and a few seconds of set-up, where rows on demand (``near_rows``) are
-        a search every tick. A ROS robot process does not ask for it, since ten of them
-        on one host would hold ten tables. Lengths are the same either way."""
+        At 128 x 128 it is 1 GiB and 7 to 10 s of set-up on a loaded 2-core machine
+        the scale scenario's ticks ran 1.6 x faster, but the episode took longer, with
+        64 robots (292 ticks) and with 512 (45 ticks), so no runner asks for it; a long
+        run on a large map in one process may (docs/performance.md, "Sixth round").
+        Lengths are the same either way."""
         if "distance_table" in self.__dict__:
             return
         if self.n_cells > WHOLE_TABLE_CELLS:
