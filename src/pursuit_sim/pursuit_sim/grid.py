@@ -74,10 +74,11 @@ class Grid:
         (a memoryview of the table: indexing gives a Python int) for every cell, and
         ``near_rows`` is the same rows, so no tick searches.
 
-        At 128 x 128 it is 1 GiB and 7 to 10 s of set-up on a loaded 2-core machine
-        the scale scenario's ticks ran 1.6 x faster, but the episode took longer, with
-        64 robots (292 ticks) and with 512 (45 ticks), so no runner asks for it; a long
-        run on a large map in one process may (docs/performance.md, "Sixth round").
+        At 128 x 128 it is 1 GiB and 7 to 10 s of set-up on a loaded 2-core machine.
+        The scale scenario's ticks ran 1.6 x faster, but a whole episode took as long
+        with 512 robots (45 ticks) and longer with 64 (292 ticks), so no runner asks
+        for it; a long run on a large map in one process may (docs/performance.md,
+        "Sixth round").
         Lengths are the same either way."""
         if "distance_table" in self.__dict__:
             return
