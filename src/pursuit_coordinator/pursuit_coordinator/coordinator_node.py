@@ -9,6 +9,9 @@ its confidence. The history persists in ``history_path`` across runs when set.
 
 from __future__ import annotations
 
+import pursuit_sim.ros_signals  # noqa: F401 - first: notes a signal during the imports
+
+# isort: split
 import sys
 
 from pursuit_msgs.msg import (
@@ -19,22 +22,27 @@ from pursuit_msgs.msg import (
     WorldState,
 )
 from rclpy.node import Node
-from std_msgs.msg import Header
+from std_msgs.msg import Header, String
 
 from pursuit_sim.protocol import Deadline, TickInbox
 from pursuit_sim.ros_interface import (
+    MAP_QOS,
     PROTOCOL_QOS,
     WATCHED_QOS,
     DropLog,
     ParameterError,
     Topics,
+    agree,
     declare_dataclass,
     declare_executor,
     declare_value,
     fan_in_qos,
     finished_and_exiting,
+    given_parameters,
+    refuse,
     run_node,
     steady_timer,
+    world_section,
 )
 from pursuit_sim.validation import (
     MAX_CELLS,
@@ -51,6 +59,10 @@ from .evaders import EvaderRegistry, EvaderReport, coordinator_rng
 from .history import History
 from .params import CoordinatorParams
 
+# What the coordinator must share with the world, by the world's parameter names: the
+# run's seed (the coordinator draws its own stream from it) and size. Left unset, each
+# takes the world's value.
+MUST_AGREE = ("seed", "n_predators")
 
 class CoordinatorNode(Node):
     """Forms and publishes the teams of every tick."""
@@ -87,13 +99,62 @@ class CoordinatorNode(Node):
         self._drop = DropLog(self.get_logger())
         self.dropped = self._drop.counts  # by reason, for summaries and tests
         self.finished = False
+        self.refusal: ParameterError | None = None  # raised by the spin loop (refuse)
+        self.agreed = False  # the world's run_config checked (MUST_AGREE)
+        self.taken_from_world: list[str] = []
+        self._given = given_parameters(self)
         t = self.topics
         self.teams_pub = None  # created once every input is discovered: robots wait for it
+        self.create_subscription(String, t.run_config, self._on_run_config, MAP_QOS)
         self.create_subscription(WorldState, t.world_state, self._on_state, PROTOCOL_QOS)
-        every_robot = fan_in_qos(self.expected_predators)
-        self.create_subscription(SightingArray, t.sightings, self._on_sightings, every_robot)
-        self.create_subscription(AttributeArray, t.attributes, self._on_attributes, every_robot)
+        self._input_subs: list = []
+        self._subscribe_inputs()
         steady_timer(self, 0.05, self._on_timer)
+
+    def _subscribe_inputs(self) -> None:
+        """The robots' sightings and attributes, a history deep enough for all of them
+        (``fan_in_qos``); again when n_predators is taken from the world (the robots'
+        writers are transient_local: the new readers still get what was sent)."""
+        for sub in self._input_subs:
+            self.destroy_subscription(sub)
+        t, every_robot = self.topics, fan_in_qos(self.expected_predators)
+        self._input_subs = [
+            self.create_subscription(SightingArray, t.sightings, self._on_sightings,
+                                     every_robot),
+            self.create_subscription(AttributeArray, t.attributes, self._on_attributes,
+                                     every_robot)]
+
+    def _on_run_config(self, message: String) -> None:
+        """The world's configuration (latched): a MUST_AGREE value this node was given
+        must equal the world's, else it refuses in one line before it announces its
+        teams topic; a value left unset is taken from the world."""
+        if self.agreed or self.refusal is not None:
+            return
+        world = world_section(message.data)
+        if world is None:
+            self._drop("invalid", "run_config: not the world's JSON")
+            return
+        own = {"seed": self.seed, "n_predators": self.expected_predators}
+        # Once a tick was formed (a late run_config) nothing can be taken any more.
+        given = self._given if self.tick is None else set(own)
+        try:
+            values, adopted = agree(own, given, world)
+        except ParameterError as error:
+            refuse(self, error)
+            return
+        self.agreed = True
+        if adopted:
+            self.taken_from_world = adopted
+            self.get_logger().info("the world's " + ", ".join(
+                f"{name} {values[name]}" for name in adopted) + " (left unset here)")
+        if "seed" in adopted:
+            self.seed = values["seed"]
+            self.coordinator = Coordinator(self.params, coordinator_rng(self.seed),
+                                           self._history())
+        if "n_predators" in adopted:
+            self.expected_predators = values["n_predators"]
+            self._subscribe_inputs()
+        self._announce_if_ready()
 
     def _history(self) -> History:
         if not self.history_path:
@@ -111,8 +172,10 @@ class CoordinatorNode(Node):
             return
         if self.limits is None:  # the first state: the run's sizes, or a parameter error
             if len(message.predators) != self.expected_predators:
-                raise ParameterError(f"parameter n_predators is {self.expected_predators} but "
-                                     f"the world has {len(message.predators)} predators")
+                refuse(self, ParameterError(
+                    f"parameter n_predators is {self.expected_predators} but the world's is "
+                    f"{len(message.predators)}; set -p n_predators:={len(message.predators)}"))
+                return
             self.topology = message.topology
             self.limits = Limits(self.expected_predators, len(message.evaders),
                                  int(message.width), int(message.height))
@@ -204,11 +267,12 @@ class CoordinatorNode(Node):
         self.published_tick = tick
 
     def _announce_if_ready(self) -> None:
-        """Create the teams publisher once the world's state and every robot's sightings
+        """Create the teams publisher once this node agrees with the world
+        (``_on_run_config``) and the world's state and every robot's sightings
         and attributes publishers are discovered (the robots, and through them the world,
         wait for it before tick 0; see the predator node)."""
         t = self.topics
-        if self.teams_pub is not None or (
+        if self.teams_pub is not None or not self.agreed or (
                 self.count_publishers(t.world_state) < 1
                 or self.count_publishers(t.sightings) < self.expected_predators
                 or self.count_publishers(t.attributes) < self.expected_predators):

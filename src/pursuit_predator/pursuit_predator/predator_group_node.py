@@ -21,6 +21,9 @@ The process ends when every robot's episode is over (or on Ctrl-C).
 
 from __future__ import annotations
 
+import pursuit_sim.ros_signals  # noqa: F401 - first: notes a signal during the imports
+
+# isort: split
 import argparse
 import sys
 
@@ -87,13 +90,15 @@ class SharedInputs:
     def __init__(self, node, prefix: str) -> None:
         from pursuit_msgs.msg import TeamAssignmentArray, WorldState
         from rclpy.event_handler import SubscriptionEventCallbacks
+        from std_msgs.msg import String
 
-        from pursuit_sim.ros_interface import PROTOCOL_QOS, WATCHED_QOS, Topics
+        from pursuit_sim.ros_interface import MAP_QOS, PROTOCOL_QOS, WATCHED_QOS, Topics
 
         self.node = node
         self.robots: list = []
         self._watchers: list = []  # each robot's SubscriptionEventCallbacks
         topics = Topics(prefix)
+        node.create_subscription(String, topics.run_config, self._on_run_config, MAP_QOS)
         node.create_subscription(WorldState, topics.world_state, self._on_state, PROTOCOL_QOS)
         node.create_subscription(
             TeamAssignmentArray, topics.teams, self._on_teams, WATCHED_QOS,
@@ -105,6 +110,10 @@ class SharedInputs:
         self.robots.append(robot)
         self.robots.sort(key=lambda r: r.predator_id)
         self._watchers.append(robot._watch_coordinator())
+
+    def _on_run_config(self, message) -> None:
+        for robot in self.robots:
+            robot._on_run_config(message)
 
     def _on_state(self, message) -> None:
         for robot in self.robots:
@@ -158,10 +167,11 @@ def make_nodes(ids: list[int], prefix: str, context=None) -> tuple[list, object]
 
 def spin_group(robots: list, hub=None, period: float = 0.1) -> None:
     """Spin every node on one executor (the first robot's ``executor`` parameter) until
-    every robot's episode is over or the context shuts down."""
+    every robot's episode is over or the context shuts down; a signal or a robot's
+    refusal raises between two turns (``ros_interface.stopping``)."""
     import rclpy
 
-    from pursuit_sim.ros_interface import finished_and_exiting, make_executor
+    from pursuit_sim.ros_interface import finished_and_exiting, make_executor, stopping
 
     context = robots[0].context
     executor = make_executor(robots[0].executor_kind, context)
@@ -169,7 +179,8 @@ def spin_group(robots: list, hub=None, period: float = 0.1) -> None:
     for node in nodes:
         executor.add_node(node)
     try:
-        while rclpy.ok(context=context) and not all(finished_and_exiting(n) for n in robots):
+        while rclpy.ok(context=context) and not stopping(*robots) and not all(
+                finished_and_exiting(n) for n in robots):
             executor.spin_once(timeout_sec=period)
     finally:
         for node in nodes:

@@ -12,7 +12,11 @@ tick from the past or the future, are dropped and counted, never a crash.
 
 from __future__ import annotations
 
+import pursuit_sim.ros_signals  # noqa: F401 - first: notes a signal during the imports
+
+# isort: split
 import sys
+from dataclasses import replace
 
 from nav_msgs.msg import OccupancyGrid
 from pursuit_msgs.msg import (
@@ -26,7 +30,7 @@ from pursuit_msgs.msg import (
     WorldState,
 )
 from rclpy.node import Node
-from std_msgs.msg import Header
+from std_msgs.msg import Header, String
 
 from pursuit_sim.grid import Grid
 from pursuit_sim.protocol import Deadline, TickInbox
@@ -36,12 +40,16 @@ from pursuit_sim.ros_interface import (
     WATCHED_QOS,
     DropLog,
     ParameterError,
+    agree,
     finished_and_exiting,
     from_cell,
+    given_parameters,
+    refuse,
     run_node,
     steady_timer,
     teams_from_message,
     to_cell,
+    world_section,
 )
 from pursuit_sim.ros_world_messages import blocked_from_occupancy
 from pursuit_sim.validation import (
@@ -63,6 +71,11 @@ from .ros_predator_faults import PredatorFaults
 from .ros_robot_parameters import declare_robot
 
 COORDINATOR = 0
+# What a robot must share with the world, by the world's parameter names: the map's
+# topology, the run's size, and what the forecast replays of the evaders' view (sight
+# radius and rule, capture weights). Left unset, each takes the world's value.
+MUST_AGREE = ("n_predators", "topology", "radius", "sight_through_obstacles",
+              "l1", "l2", "l3", "l4")
 
 
 class PredatorNode(PredatorFaults, Node):
@@ -95,6 +108,11 @@ class PredatorNode(PredatorFaults, Node):
         self.limits: Limits | None = None  # set by the first world state
         self._init_faults()
         self.finished = False
+        self.refusal: ParameterError | None = None  # raised by the spin loop (refuse)
+        self.agreed = False  # the world's run_config checked (MUST_AGREE)
+        self.taken_from_world: list[str] = []
+        self._given = given_parameters(self)
+        self._blocked = None  # the map, kept for a rebuild once the world's values are in
         self._make_endpoints()
         steady_timer(self, 0.05, self._on_timer)
 
@@ -115,9 +133,55 @@ class PredatorNode(PredatorFaults, Node):
         relayed sightings). Robots that share a process share these two subscriptions
         (``predator_group_node``): each message is then taken once, not once a robot."""
         t = self.topics
+        self.create_subscription(String, t.run_config, self._on_run_config, MAP_QOS)
         self.create_subscription(WorldState, t.world_state, self._on_state, PROTOCOL_QOS)
         self.create_subscription(TeamAssignmentArray, t.teams, self._on_teams, WATCHED_QOS,
                                  event_callbacks=self._watch_coordinator())
+
+    # -- agreeing with the world ---------------------------------------------------------
+    def _shared_values(self) -> dict:
+        p, w = self.params, self.weights
+        return {"n_predators": self.expected_predators, "topology": self.topology,
+                "radius": p.radius, "sight_through_obstacles": p.sight_through_obstacles,
+                "l1": w.l1, "l2": w.l2, "l3": w.l3, "l4": w.l4}
+
+    def _on_run_config(self, message: String) -> None:
+        """The world's configuration (latched): a MUST_AGREE value this robot was given
+        must equal the world's, else the robot refuses in one line before it announces
+        its action topic; a value left unset is taken from the world. The brain is
+        rebuilt if the map came first and a value it was built with changed."""
+        if self.agreed or self.refusal is not None:
+            return
+        world = world_section(message.data)
+        if world is None:
+            self._drop("invalid", "run_config: not the world's JSON")
+            return
+        own = self._shared_values()
+        # Once the robot has sensed (a late run_config) nothing can be taken any more.
+        given = self._given if self.sensed_tick is None else set(own)
+        try:
+            values, adopted = agree(own, given, world)
+            if self.predator_id >= values["n_predators"]:
+                raise ParameterError(f"parameter id must be < n_predators "
+                                     f"({values['n_predators']}, the world's), got "
+                                     f"{self.predator_id}")
+        except ParameterError as error:
+            refuse(self, error)
+            return
+        self.agreed = True
+        if not adopted:
+            self._announce_if_ready()
+            return
+        self.taken_from_world = adopted
+        self.expected_predators, self.topology = values["n_predators"], values["topology"]
+        self.params = replace(self.params, radius=values["radius"],
+                              sight_through_obstacles=values["sight_through_obstacles"])
+        self.weights = replace(self.weights, **{k: values[k] for k in ("l1", "l2", "l3", "l4")})
+        self.get_logger().info("the world's " + ", ".join(
+            f"{name} {values[name]}" for name in adopted) + " (left unset here)")
+        if self.brain is not None and set(adopted) - {"n_predators"}:
+            self.brain = self._build_brain(self._blocked)
+        self._announce_if_ready()
 
     # -- inputs ------------------------------------------------------------------------
     def _on_map(self, message: OccupancyGrid) -> None:
@@ -135,6 +199,7 @@ class PredatorNode(PredatorFaults, Node):
         except ValueError as error:
             self._drop("invalid", f"map: {error}")
             return
+        self._blocked = blocked
         self.brain = self._build_brain(blocked)
         self._announce_if_ready()
 
@@ -149,7 +214,8 @@ class PredatorNode(PredatorFaults, Node):
     def _announce_if_ready(self) -> None:
         """Create the action publisher once this robot sees every input it waits for.
 
-        Its inputs: the world's state and its observation, the coordinator's teams
+        Its parameters must agree with the world's first (``_on_run_config``). Its
+        inputs: the world's state and its observation, the coordinator's teams
         (which relay every robot's sightings; without a coordinator, the ``n_predators``
         sightings publishers themselves), and its own sightings must reach their
         readers. DDS discovery is each
@@ -157,7 +223,7 @@ class PredatorNode(PredatorFaults, Node):
         starts tick 0 only when every robot's action publisher exists; so announcing
         late, not early, is what keeps the first tick from timing out.
         """
-        if self.action_pub is not None or self.brain is None:
+        if self.action_pub is not None or self.brain is None or not self.agreed:
             return
         t = self.topics
         direct = not self.expect_coordinator
@@ -194,8 +260,10 @@ class PredatorNode(PredatorFaults, Node):
 
     def _matches_world(self, message: WorldState) -> bool:
         """The first state must fit this robot's parameters (else a one-line parameter
-        error); every later one is checked against the run and dropped if it does not fit
-        (a foreign or corrupt message must not stop the robot)."""
+        error, noted for the spin loop: ``refuse``; the world's run_config has settled
+        them before, so this catches only a world that publishes none); every later one
+        is checked against the run and dropped if it does not fit (a foreign or corrupt
+        message must not stop the robot)."""
         if self.limits is not None:
             invalid = check_world_state(message, self.limits, self.brain.grid.topology)
             if invalid:
@@ -203,17 +271,18 @@ class PredatorNode(PredatorFaults, Node):
             return not invalid
         grid = self.brain.grid
         if message.topology != grid.topology:
-            raise ParameterError(f"parameter topology is {grid.topology!r} but the world's "
-                                 f"is {message.topology!r}; set -p topology:={message.topology}")
+            refuse(self, ParameterError(
+                f"parameter topology is {grid.topology} but the world's is "
+                f"{message.topology}; set -p topology:={message.topology}"))
+            return False
         if (message.width, message.height) != (grid.width, grid.height):
             self._drop("invalid", "world state size differs from the map")
             return False
         if len(message.predators) != self.expected_predators:
-            raise ParameterError(f"parameter n_predators is {self.expected_predators} but the "
-                                 f"world has {len(message.predators)} predators")
-        if self.predator_id >= len(message.predators):
-            raise ParameterError(f"parameter id must be < {len(message.predators)} (the "
-                                 f"world's predators), got {self.predator_id}")
+            refuse(self, ParameterError(
+                f"parameter n_predators is {self.expected_predators} but the world's is "
+                f"{len(message.predators)}; set -p n_predators:={len(message.predators)}"))
+            return False
         self.n_predators, self.n_evaders = len(message.predators), len(message.evaders)
         limits = Limits(self.n_predators, self.n_evaders, grid.width, grid.height)
         invalid = check_world_state(message, limits, grid.topology)

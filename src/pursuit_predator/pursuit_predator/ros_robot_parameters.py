@@ -13,6 +13,7 @@ from pursuit_sim.ros_interface import (
     declare_dataclass,
     declare_executor,
     declare_value,
+    given_parameters,
 )
 
 from .params import PredatorParams
@@ -51,7 +52,9 @@ def declare_robot(node) -> RobotParameters:
     expected = declare_value(node, "n_predators", 10, "robots in the run")
     if expected < 1:
         raise ParameterError(f"parameter n_predators must be >= 1, got {expected}")
-    if predator_id >= expected:  # the world would never address it: it would wait forever
+    # The world would never address it: it would wait forever. Left unset, n_predators
+    # is the world's (PredatorNode._on_run_config), and the check waits for it.
+    if predator_id >= expected and "n_predators" in given_parameters(node):
         raise ParameterError(f"parameter id must be < n_predators ({expected}), got "
                              f"{predator_id}")
     # Longer than the coordinator's (2 s), shorter than the world's (5 s): when a robot

@@ -7,6 +7,7 @@ state: these are the conversions between messages and the cores' plain values.
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import re
@@ -27,6 +28,8 @@ from rclpy.qos import (
     QoSProfile,
     ReliabilityPolicy,
 )
+
+from . import ros_signals
 
 DEFAULT_PREFIX = "/pursuit"
 
@@ -101,6 +104,7 @@ class Topics:
         self.teams = f"{prefix}/teams"
         self.sightings = f"{prefix}/sightings"
         self.attributes = f"{prefix}/attributes"
+        self.run_config = f"{prefix}/run_config"  # the world's, latched (MAP_QOS)
 
     def robot_namespace(self, predator_id: int) -> str:
         return f"{self.prefix}/predator_{predator_id}"
@@ -213,6 +217,56 @@ _KINDS = {bool: "true or false", int: "an integer", float: "a number", str: "a s
           tuple: "a list of integers"}
 
 
+# -- agreeing with the world ----------------------------------------------------------------
+def given_parameters(node) -> set[str]:
+    """The parameters a node was given (``-p``, a params file, overrides), as opposed to
+    those left at their defaults."""
+    return set(getattr(node, "_parameter_overrides", {}))  # rclpy's
+
+
+def world_section(text: str) -> dict | None:
+    """The ``world`` section of the world's ``run_config`` message (JSON), or None when
+    the message is not one (it is then dropped, not trusted)."""
+    try:
+        data = json.loads(text)
+    except (TypeError, ValueError):
+        return None
+    world = data.get("world") if isinstance(data, dict) else None
+    return world if isinstance(world, dict) else None
+
+
+def agree(own: dict[str, Any], given: set[str], world: dict) -> tuple[dict[str, Any], list[str]]:
+    """What a node must share with the world (``own``: name -> this node's value),
+    settled against the world's ``run_config`` section ``world``: a value the node was
+    given (``given``) must equal the world's, else a ParameterError naming both; a value
+    left unset takes the world's. Returns the values to use and the names taken from the
+    world. A name the world does not publish keeps the node's value."""
+    values, adopted = dict(own), []
+    for name, mine in own.items():
+        if name not in world:
+            continue
+        try:
+            theirs = coerce(name, mine, world[name])
+        except ParameterError:
+            theirs = world[name]
+        if theirs == mine:
+            continue
+        if name in given:
+            raise ParameterError(
+                f"parameter {name} is {_ros_value(mine)} but the world's is "
+                f"{_ros_value(theirs)}: every node of a run must agree (set -p "
+                f"{name}:={_ros_value(theirs)}, or leave it unset to take the world's)")
+        values[name] = theirs
+        adopted.append(name)
+    return values, adopted
+
+
+def _ros_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
 # -- executors ----------------------------------------------------------------------------
 EXECUTORS = ("events", "single")
 
@@ -238,17 +292,44 @@ def make_executor(kind: str, context=None):
 
 
 def spin_until(node, done, kind: str = "events", period: float = 0.1) -> None:
-    """Spin ``node`` on its own executor until ``done()`` or shutdown (Ctrl-C)."""
+    """Spin ``node`` on its own executor until ``done()`` or shutdown; a signal noted
+    (``ros_signals``) or a refusal of the node's (``refuse``) raises here, between two
+    turns, never inside a callback."""
     import rclpy
 
     executor = make_executor(kind, node.context)
     executor.add_node(node)
     try:
-        while rclpy.ok(context=node.context) and not done():
+        while rclpy.ok(context=node.context) and not stopping(node) and not done():
             executor.spin_once(timeout_sec=period)
     finally:
         executor.remove_node(node)
         executor.shutdown()
+
+
+class Interrupted(Exception):
+    """SIGINT or SIGTERM reached a node (``ros_signals``); its name is the message."""
+
+
+def stopping(*nodes) -> bool:
+    """False while the nodes may go on; raises ``Interrupted`` once a signal was noted,
+    or a node's refusal (a ParameterError a callback noted with ``refuse``)."""
+    why = ros_signals.first()
+    if why:
+        raise Interrupted(why)
+    for node in nodes:
+        refusal = getattr(node, "refusal", None)
+        if refusal is not None:
+            raise refusal
+    return False
+
+
+def refuse(node, error: ParameterError) -> None:
+    """Note ``error`` for the spin loop to raise (``stopping``): raised inside a
+    callback, rclpy's executor would log it as "[FATAL] Exception in ... callback" with
+    a stack before ``run_main`` could say it in one line. The first one counts."""
+    if getattr(node, "refusal", None) is None:
+        node.refusal = error
 
 
 def steady_timer(node, period: float, callback):
@@ -348,11 +429,12 @@ def built(make: Callable[[], object]):
     naming the field) is a bad parameter. Past construction a ValueError is a bug, and
     keeps its traceback."""
     try:
-        return make()
+        made = make()
     except ParameterError:
         raise  # a node's own, worded already
     except ValueError as error:
         raise ParameterError(f"invalid parameter: {error}") from None
+    return made
 
 
 def unknown_parameters(*nodes) -> list[str]:
@@ -376,23 +458,34 @@ def warn_unknown_parameters(*nodes) -> None:
 def run_main(prog: str, body: Callable[[list], None], argv=None) -> int:
     """rclpy initialised for ``body(nodes)``, which appends each node it makes (through
     ``built``) and returns when the process's work is done; its errors as exit statuses
-    (bad ROS arguments or a bad parameter: one line on stderr, 2; Ctrl-C or an external
-    shutdown: 0); then the nodes destroyed and rclpy shut down under ``teardown``."""
+    (bad ROS arguments or a bad parameter: one line on stderr, 2; SIGINT, SIGTERM or an
+    external shutdown: one line, 0); then the nodes destroyed and rclpy shut down under
+    ``teardown``.
+
+    rclpy is initialised without its signal handlers (``ros_signals`` says why): a
+    signal is noted from the start, and the spin loops stop at their next turn."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
+    from rclpy.signals import SignalHandlerOptions
 
+    ros_signals.catch()
     try:
-        rclpy.init(args=argv)
+        rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     except RuntimeError as error:  # rcl refuses a --params-file, -p, -r or unknown flag
         return bad_ros_arguments(prog, error)
     nodes: list = []
     status = 1  # an unexpected error: its traceback follows the teardown
     try:
+        stopping()  # a signal during the imports or rclpy.init
         body(nodes)
+        stopping()  # one during the last steps of body (a linger) still says so
         status = 0
     except ParameterError as error:
         print(f"{prog}: {error}", file=sys.stderr)
         status = 2
+    except Interrupted as signal_name:
+        print(f"{prog}: stopped by {signal_name}", file=sys.stderr)
+        status = 0
     except (KeyboardInterrupt, ExternalShutdownException):
         status = 0
     finally:
