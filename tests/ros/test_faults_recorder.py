@@ -15,6 +15,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -29,6 +30,7 @@ from rclpy.serialization import serialize_message
 from ros_helpers import spin_until
 
 from pursuit_bringup.bag_io import BagWriter, build_typestore, read_bag
+from pursuit_bringup.launch_pursuit import readable_messages
 from pursuit_bringup.recorder_node import FLUSH_PERIOD, flush_chunk
 
 pytestmark = [pytest.mark.ros, pytest.mark.faults]
@@ -133,6 +135,8 @@ def recovered(staging_dir) -> tuple[int, int]:
         except (EndOfFile, ValueError, EOFError):
             pass  # the cut: the rest was never written
         size = os.path.getsize(files[0])
+    # run_pursuit.sh's own count (no mcap library on a real ROS install) agrees.
+    assert readable_messages(Path(files[0])) == messages
     return messages, size
 
 
@@ -179,5 +183,11 @@ def test_a_flushed_chunk_is_readable_before_the_close_and_the_bag_the_same_after
     assert not flush_chunk(bag)  # nothing new since the last flush
     staging = [p for p in tmp_path.iterdir() if p.name.endswith(".recording")]
     assert recovered(staging[0])[0] == 30
+    # A file cut inside a chunk (a kill while the OS wrote it): both counts stop before.
+    cut = tmp_path / "cut" / "bag.mcap"
+    cut.parent.mkdir()
+    whole = next(staging[0].rglob("*.mcap")).read_bytes()
+    cut.write_bytes(whole[:len(whole) - 500])
+    assert recovered(cut.parent)[0] == 20
     bag.close()
     assert [m.tick for _, m in read_bag(tmp_path / "bag")[TOPIC]] == list(range(30))

@@ -495,23 +495,44 @@ def partial_recordings(folder: Path) -> list[Path]:
                   if f.is_file())
 
 
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+MCAP_MESSAGE, MCAP_CHUNK = 0x05, 0x06  # record opcodes (mcap.dev/spec)
+
+
 def readable_messages(path: Path) -> int | None:
-    """Messages the mcap library's stream reader reads from an unfinished MCAP file, up
-    to the cut (None without the library, which a real ROS install may lack)."""
+    """The messages in the whole records of an unfinished MCAP file, up to the cut: what
+    the mcap library's stream reader reads from it (a real ROS install may not have that
+    library, so the records are walked here). None when it is no MCAP file, or holds a
+    compressed chunk (rosbags writes them uncompressed unless asked)."""
     try:
-        from mcap.exceptions import McapError
-        from mcap.records import Message
-        from mcap.stream_reader import StreamReader
-    except ImportError:
+        data = path.read_bytes()
+    except OSError:
         return None
-    count = 0
-    try:
-        with open(path, "rb") as data:
-            for record in StreamReader(data).records:
-                count += isinstance(record, Message)
-    except (McapError, ValueError, EOFError, OSError):
-        pass  # the cut: nothing after it was written
+    if not data.startswith(MCAP_MAGIC):
+        return None
+    count, records = 0, _records(data, len(MCAP_MAGIC))
+    for opcode, start, end in records:
+        if opcode == MCAP_MESSAGE:
+            count += 1
+        elif opcode == MCAP_CHUNK:
+            # start, end time, uncompressed size (u64 each), crc (u32), compression
+            # (u32 length + text), records (u64 length + bytes)
+            text = int.from_bytes(data[start + 28:start + 32], "little")
+            if data[start + 32:start + 32 + text]:
+                return None
+            first = start + 32 + text + 8
+            count += sum(op == MCAP_MESSAGE for op, _, _ in _records(data[first:end], 0))
     return count
+
+
+def _records(data: bytes, at: int):
+    """(opcode, content start, content end) of each whole record from ``at`` on."""
+    while at + 9 <= len(data):
+        end = at + 9 + int.from_bytes(data[at + 1:at + 9], "little")
+        if end > len(data):
+            return  # the cut: the rest was never written
+        yield data[at], at + 9, end
+        at = end
 
 
 def _bag_report(folder: Path, record: bool, ended: list[Ended]) -> tuple[bool, str]:
