@@ -13,7 +13,8 @@ shift 2
 if [ -n "${PURSUIT_NODE_SCRIPT:-}" ] && { [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; }; then
   grep '^# ' "$PURSUIT_NODE_SCRIPT" | sed 's/^# //'
   echo "Runs: ros2 run $pkg $exe [--ros-args ...] (or install/$pkg/lib/$pkg/$exe)."
-  echo "Parameters: README.md, 'The ROS graph'; a run's params.yaml lists every one."
+  echo "Parameters: docs/parameters.md (every one, with its default and meaning); an"
+  echo "example file: src/pursuit_bringup/config/pursuit_params.yaml (--params-file)."
   exit 0
 fi
 # shellcheck source=load_env.sh

@@ -30,6 +30,14 @@ import sys
 from pursuit_sim.cli import OneLineParser
 
 NODE_NAME = "predator"
+EPILOG = """\
+ROS arguments follow --ros-args: every robot's parameters (those of predator_node, e.g.
+-p n_predators:=10 -p motion:=joint, or --params-file with a /**/predator entry); the id
+of each robot comes from --ids. When group processes are started by hand, start the world
+with -p robots_per_process:=N (the robots a group holds): it waits for one world_state
+reader a process, and otherwise starts only at its startup_timeout.
+Parameters: docs/parameters.md; example file: src/pursuit_bringup/config/pursuit_params.yaml.
+"""
 
 
 def parse_ids(text: str) -> list[int]:
@@ -50,7 +58,7 @@ def parse_ids(text: str) -> list[int]:
 
 def parse_args(argv: list[str]) -> argparse.Namespace:
     parser = OneLineParser(prog="predator_group_node", description=__doc__.split(
-        "\n\n")[0])
+        "\n\n")[0], epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--ids", type=parse_ids, required=True,
                         help="robot ids: A:B (A to B-1) or a comma list")
     parser.add_argument("--prefix", default="/pursuit", help="topic prefix (default /pursuit)")
