@@ -415,10 +415,13 @@ STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
 def stop_on_signals(node: WorldNode) -> None:
-    """SIGINT and SIGTERM ask the world to end its episode (``request_stop``) instead of
-    rclpy's handling (a KeyboardInterrupt raised inside whatever callback runs, logged as
-    "[FATAL] Exception in 'timers' callback", and the episode left without a summary).
-    The handler only sets a flag."""
+    """From here on SIGINT and SIGTERM ask the world to end its episode
+    (``request_stop``), in place of the nodes' common handling (``ros_signals``: stop at
+    the next spin turn, which would leave the robots without a final state and the run
+    without a summary) and of rclpy's, if installed (a KeyboardInterrupt raised inside
+    whatever callback runs: "[FATAL] Exception in 'timers' callback"). The handler only
+    sets a flag. A signal before this (during construction) still stops the node the
+    common way: there is no episode yet."""
     import rclpy.signals
 
     rclpy.signals.uninstall_signal_handlers()
