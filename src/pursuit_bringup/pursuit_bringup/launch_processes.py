@@ -4,11 +4,11 @@ Every node is started through its script in ``scripts/`` (which runs ``ros2 run`
 a ``ros2`` command exists, else the installed executable), each in a process group of
 its own with its output in ``logs/<name>.log``. ``stop_all`` terminates, then
 interrupts, then kills, so a run never leaves a process behind, even when it is itself
-interrupted. SIGTERM comes first: rclpy turns it into a shutdown of the node's context,
-while SIGINT raises KeyboardInterrupt inside whatever callback runs (a "[FATAL]
-Exception in ... callback" traceback in the node's log; measured with the harness of
-``docs/reliability.md``: SIGINT to a busy robot, 2 tracebacks in 3 runs; SIGTERM, none in
-3).
+interrupted. SIGTERM comes first: under rclpy's own handlers it shuts the node's context
+down, while SIGINT raised KeyboardInterrupt inside whatever callback ran (a "[FATAL]
+Exception in ... callback" traceback in the node's log; SIGINT to a busy robot, 2
+tracebacks in 3 runs; SIGTERM, none in 3), and the recorder and the world treat both
+alike.
 """
 
 from __future__ import annotations
