@@ -230,3 +230,23 @@ def test_a_robot_id_outside_the_run_is_refused_not_left_waiting(ros_context):
                                              r"got 30$"):
         PredatorNode(context=ros_context, parameter_overrides=[
             Parameter("id", value=30), Parameter("n_predators", value=10)])
+
+
+def test_a_summary_path_that_holds_a_summary_or_cannot_be_written_is_refused_at_start(
+        ros_context, tmp_path):
+    """Refused before the episode: an old run's params.yaml reused named its summary,
+    which the new run replaced at its end; an unwritable folder lost the summary."""
+    from pursuit_sim.ros_interface import ParameterError
+
+    old = tmp_path / "summary.json"
+    old.write_text("{}\n")
+    with pytest.raises(ParameterError, match=r"summary_path: .*summary\.json exists \(a run "
+                                             r"never overwrites one\)"):
+        world(ros_context, summary_path=str(old))
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    with pytest.raises(ParameterError, match=r"^parameter summary_path: cannot write into"):
+        world(ros_context, summary_path=str(blocker / "sub" / "summary.json"))
+    node = world(ros_context, summary_path=str(tmp_path / "new" / "summary.json"))
+    node.destroy_node()
+    assert old.read_text() == "{}\n"

@@ -22,6 +22,7 @@ import signal
 import sys
 import time
 from dataclasses import asdict
+from pathlib import Path
 
 from nav_msgs.msg import OccupancyGrid
 from pursuit_msgs.msg import CaptureEvent, Observation, PredatorAction, TeamAssignmentArray
@@ -31,6 +32,7 @@ from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
 from . import ros_world_messages as wm
+from .atomic_file import unwritable
 from .config import WorldConfig
 from .metrics import EpisodeMetrics
 from .protocol import Deadline, MissedTicks, TickInbox
@@ -77,7 +79,8 @@ class WorldNode(WorldFaults, Node):
                                                 "wait for the coordinator's teams each tick")
         self.wait_for_recorder = declare_value(self, "wait_for_recorder", False,
                                                "start only once the recorder listens")
-        self.summary_path = declare_value(self, "summary_path", "", "summary.json path")
+        self.summary_path = self._new_summary_path(
+            declare_value(self, "summary_path", "", "summary.json path"))
         self.run_config = self._run_config(declare_value(self, "run_config", "", "JSON"))
         self.tick_period = declare_value(self, "tick_period", 0.0, "min s per tick")
         self.frame_id = declare_value(self, "frame_id", "map", "frame of the map, states, markers")
@@ -301,6 +304,22 @@ class WorldNode(WorldFaults, Node):
     def _maybe_step(self) -> None:
         if self.phase == "acting" and self.actions.complete and self.teams_inbox.complete:
             self._finish_tick()
+
+    @staticmethod
+    def _new_summary_path(path: str) -> str:
+        """Refused at start, not after the episode: a path holding a summary already (a
+        run never overwrites one, e.g. an old run's params.yaml reused), or a folder
+        nothing can be written into (the summary would be lost at the end)."""
+        if not path:
+            return path
+        target = Path(path)
+        if target.exists():
+            raise ParameterError(f"parameter summary_path: {path} exists (a run never "
+                                 "overwrites one); give a new path")
+        reason = unwritable(target.parent)
+        if reason:
+            raise ParameterError(f"parameter summary_path: {reason}")
+        return path
 
     def request_stop(self, why: str) -> None:
         """End the episode at the next tick boundary (SIGINT, SIGTERM): only a flag here,
