@@ -250,3 +250,20 @@ def test_a_summary_path_that_holds_a_summary_or_cannot_be_written_is_refused_at_
     node = world(ros_context, summary_path=str(tmp_path / "new" / "summary.json"))
     node.destroy_node()
     assert old.read_text() == "{}\n"
+
+
+def test_what_tick_0_waits_for_is_named(ros_context):
+    """The start-up timeout's message names the missing nodes: it used to say "robots
+    not all discovered" when the coordinator was the one missing."""
+    node = world(ros_context)
+    alone = world(ros_context, expect_coordinator=False, wait_for_recorder=True)
+    try:
+        ids = ", ".join(str(i) for i in range(N))
+        missing = node._missing_from_graph()
+        assert missing[0] == f"robot(s) {ids}"
+        assert missing[1].startswith("the coordinator (no teams publisher")
+        assert alone._missing_from_graph() == [f"robot(s) {ids}",
+                                               "the recorder (wait_for_recorder)"]
+    finally:
+        node.destroy_node()
+        alone.destroy_node()

@@ -178,20 +178,30 @@ class WorldNode(WorldFaults, Node):
 
     # -- discovery ---------------------------------------------------------------------
     def _graph_ready(self) -> bool:
+        return not self._missing_from_graph()
+
+    def _missing_from_graph(self) -> list[str]:
+        """What tick 0 still waits for, in words (empty: nothing): the start-up timeout
+        names it, since "robots not all discovered" sent users after the wrong node."""
         t = self.topics
-        for i in range(self.config.n_predators):
-            if self.count_publishers(t.action(i)) < 1:
-                return False
-            if self.obs_pubs[i].get_subscription_count() < 1:
-                return False
+        silent = [i for i in range(self.config.n_predators)
+                  if self.count_publishers(t.action(i)) < 1
+                  or self.obs_pubs[i].get_subscription_count() < 1]
+        missing = [f"robot(s) {_id_list(silent)}"] if silent else []
         if self.wait_for_recorder and not self._recorder_ready():
-            return False
+            missing.append("the recorder (wait_for_recorder)")
         if not self.expect_coordinator:
-            return True
+            return missing
+        if self.count_publishers(t.teams) < 1:
+            missing.append("the coordinator (no teams publisher; or expect_coordinator:=false)")
         processes = -(-self.config.n_predators // self.robots_per_process)
         readers = processes + 1  # every robot process and the coordinator
-        return self.count_publishers(t.teams) >= 1 and \
-            self.state_pub.get_subscription_count() >= readers
+        have = self.state_pub.get_subscription_count()
+        if have < readers and not silent:
+            missing.append(f"world_state readers: {have} of {readers} (one a robot process, "
+                           f"robots_per_process={self.robots_per_process}, and the "
+                           "coordinator)")
+        return missing
 
     def _recorder_ready(self) -> bool:
         """The recorder subscribes to every topic of the run (per-robot ones as they
@@ -216,8 +226,8 @@ class WorldNode(WorldFaults, Node):
             self._ready_since = None
             if now - self._started > self.startup_timeout:
                 self.get_logger().error(
-                    f"robots not all discovered within startup_timeout="
-                    f"{self.startup_timeout:g} s; starting without them")
+                    f"not discovered within startup_timeout={self.startup_timeout:g} s: "
+                    f"{'; '.join(self._missing_from_graph())}; starting without them")
                 self._begin_tick()
             return
         if self._ready_since is None:
@@ -427,6 +437,10 @@ class WorldNode(WorldFaults, Node):
     @staticmethod
     def _now() -> float:
         return time.monotonic()
+
+
+def _id_list(ids: list[int]) -> str:
+    return ", ".join(map(str, ids))
 
 
 LINGER = 1.0  # s of spinning after the final state, so late readers get it
