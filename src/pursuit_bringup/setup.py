@@ -11,7 +11,8 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
-        ("share/" + package_name + "/config", glob("config/*.xml")),  # Fast DDS profiles
+        # Fast DDS profiles, and the example parameters file of a hand-started graph
+        ("share/" + package_name + "/config", glob("config/*.xml") + glob("config/*.yaml")),
         ("share/" + package_name + "/rviz", glob("rviz/*.rviz")),
     ],
     install_requires=["setuptools"],
