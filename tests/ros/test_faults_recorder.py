@@ -30,8 +30,8 @@ from rclpy.serialization import serialize_message
 from ros_helpers import spin_until
 
 from pursuit_bringup.bag_io import BagWriter, build_typestore, read_bag
-from pursuit_bringup.launch_pursuit import readable_messages
 from pursuit_bringup.recorder_node import FLUSH_PERIOD, flush_chunk
+from pursuit_bringup.run_report import readable_messages
 
 pytestmark = [pytest.mark.ros, pytest.mark.faults]
 TOPIC = "/pursuit/world_state"
