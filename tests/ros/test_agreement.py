@@ -24,7 +24,8 @@ from pursuit_bringup.episode import run_headless
 from pursuit_bringup.run_config import RunConfig
 from pursuit_coordinator.coordinator_node import CoordinatorNode
 from pursuit_predator.predator_node import PredatorNode
-from pursuit_sim.ros_interface import MAP_QOS, ParameterError, agree, stopping, world_section
+from pursuit_sim.ros_interface import MAP_QOS, stopping
+from pursuit_sim.ros_parameters import ParameterError, agree, world_section
 from pursuit_sim.summary import comparable
 from pursuit_sim.world_node import WorldNode
 

@@ -17,7 +17,7 @@ from rclpy.parameter import Parameter
 from pursuit_bringup.recorder_node import Recorder
 from pursuit_coordinator.coordinator_node import CoordinatorNode
 from pursuit_predator.predator_node import PredatorNode
-from pursuit_sim.ros_interface import unknown_parameters
+from pursuit_sim.ros_parameters import unknown_parameters
 from pursuit_sim.world_node import WorldNode
 
 pytestmark = pytest.mark.ros

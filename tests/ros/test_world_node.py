@@ -176,7 +176,7 @@ _SEEN_DOMAIN = None
 
 
 def test_a_value_error_past_construction_is_a_bug_not_a_parameter():
-    from pursuit_sim.ros_interface import ParameterError, built
+    from pursuit_sim.ros_parameters import ParameterError, built
 
     def bad() -> None:
         raise ValueError("width must be an integer >= 3, got 2")
@@ -207,7 +207,7 @@ def test_parameters_are_read_only_after_start(ros_context):
 
 def test_a_parameter_the_node_does_not_have_is_named_not_ignored(ros_context):
     """rclpy drops an override nobody declares; a misspelt seed would run seed 0."""
-    from pursuit_sim.ros_interface import unknown_parameters
+    from pursuit_sim.ros_parameters import unknown_parameters
 
     misspelt, plain = world(ros_context, sead=3), world(ros_context)
     # A process's -p values reach all its nodes: "seed" is not the hub's mistake.
@@ -224,7 +224,7 @@ def test_a_parameter_the_node_does_not_have_is_named_not_ignored(ros_context):
 
 def test_a_robot_id_outside_the_run_is_refused_not_left_waiting(ros_context):
     from pursuit_predator.predator_node import PredatorNode
-    from pursuit_sim.ros_interface import ParameterError
+    from pursuit_sim.ros_parameters import ParameterError
 
     with pytest.raises(ParameterError, match=r"^parameter id must be < n_predators \(10\), "
                                              r"got 30$"):
@@ -236,7 +236,7 @@ def test_a_summary_path_that_holds_a_summary_or_cannot_be_written_is_refused_at_
         ros_context, tmp_path):
     """Refused before the episode: an old run's params.yaml reused named its summary,
     which the new run replaced at its end; an unwritable folder lost the summary."""
-    from pursuit_sim.ros_interface import ParameterError
+    from pursuit_sim.ros_parameters import ParameterError
 
     old = tmp_path / "summary.json"
     old.write_text("{}\n")

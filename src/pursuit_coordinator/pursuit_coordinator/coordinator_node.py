@@ -30,18 +30,20 @@ from pursuit_sim.ros_interface import (
     PROTOCOL_QOS,
     WATCHED_QOS,
     DropLog,
-    ParameterError,
     Topics,
-    agree,
-    declare_dataclass,
     declare_executor,
-    declare_value,
     fan_in_qos,
     finished_and_exiting,
-    given_parameters,
     refuse,
     run_node,
     steady_timer,
+)
+from pursuit_sim.ros_parameters import (
+    ParameterError,
+    agree,
+    declare_dataclass,
+    declare_value,
+    given_parameters,
     world_section,
 )
 from pursuit_sim.validation import (

@@ -199,12 +199,8 @@ def spin_group(robots: list, hub=None, period: float = 0.1) -> None:
 def main(argv: list[str] | None = None) -> int:
     from rclpy.utilities import remove_ros_args
 
-    from pursuit_sim.ros_interface import (
-        bad_ros_arguments,
-        built,
-        run_main,
-        warn_unknown_parameters,
-    )
+    from pursuit_sim.ros_interface import bad_ros_arguments, run_main
+    from pursuit_sim.ros_parameters import built, warn_unknown_parameters
 
     argv = sys.argv if argv is None else argv
     try:

@@ -39,18 +39,15 @@ from pursuit_sim.ros_interface import (
     PROTOCOL_QOS,
     WATCHED_QOS,
     DropLog,
-    ParameterError,
-    agree,
     finished_and_exiting,
     from_cell,
-    given_parameters,
     refuse,
     run_node,
     steady_timer,
     teams_from_message,
     to_cell,
-    world_section,
 )
+from pursuit_sim.ros_parameters import ParameterError, agree, given_parameters, world_section
 from pursuit_sim.ros_world_messages import blocked_from_occupancy
 from pursuit_sim.validation import (
     MAX_CELLS,

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pursuit_sim.ros_interface import ParameterError, declare_value
+from pursuit_sim.ros_parameters import ParameterError, declare_value
 
 from .qlearning.loader import MOTIONS, load_motion_policy
 from .qlearning.policy import PolicyError, QPolicy

@@ -7,11 +7,10 @@ from dataclasses import dataclass
 
 from pursuit_sim.capture_probability import CaptureWeights
 from pursuit_sim.grid import TOPOLOGIES
-from pursuit_sim.ros_interface import (
+from pursuit_sim.ros_interface import Topics, declare_executor
+from pursuit_sim.ros_parameters import (
     ParameterError,
-    Topics,
     declare_dataclass,
-    declare_executor,
     declare_value,
     given_parameters,
 )

@@ -42,19 +42,21 @@ from .ros_interface import (
     PROTOCOL_QOS,
     WATCHED_QOS,
     DropLog,
-    ParameterError,
     Topics,
-    built,
-    declare_dataclass,
     declare_executor,
-    declare_value,
     run_main,
     spin_until,
     steady_timer,
     teams_from_message,
-    warn_unknown_parameters,
 )
 from .ros_markers import MarkerBoard
+from .ros_parameters import (
+    ParameterError,
+    built,
+    declare_dataclass,
+    declare_value,
+    warn_unknown_parameters,
+)
 from .ros_world_faults import COORDINATOR_KEY, WorldFaults
 from .summary import episode_summary, write_summary
 from .validation import Limits, check_action, check_teams
