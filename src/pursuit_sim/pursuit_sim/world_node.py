@@ -58,6 +58,7 @@ from .ros_parameters import (
     warn_unknown_parameters,
 )
 from .ros_world_faults import COORDINATOR_KEY, WorldFaults
+from .ros_world_startup import WorldStartup
 from .summary import episode_summary, write_summary
 from .validation import Limits, check_action, check_teams
 from .world import World
@@ -65,7 +66,7 @@ from .world import World
 COORDINATOR = 0  # the one sender of the teams inbox
 
 
-class WorldNode(WorldFaults, Node):
+class WorldNode(WorldStartup, WorldFaults, Node):
     """The world of one episode, stepped by the robots' actions."""
 
     def __init__(self, **kwargs):
@@ -177,66 +178,6 @@ class WorldNode(WorldFaults, Node):
     @property
     def _run_config_topic(self) -> str:
         return f"{self.topics.prefix}/run_config"
-
-    # -- discovery ---------------------------------------------------------------------
-    def _graph_ready(self) -> bool:
-        return not self._missing_from_graph()
-
-    def _missing_from_graph(self) -> list[str]:
-        """What tick 0 still waits for, in words (empty: nothing): the start-up timeout
-        names it, since "robots not all discovered" sent users after the wrong node."""
-        t = self.topics
-        silent = [i for i in range(self.config.n_predators)
-                  if self.count_publishers(t.action(i)) < 1
-                  or self.obs_pubs[i].get_subscription_count() < 1]
-        missing = [f"robot(s) {_id_list(silent)}"] if silent else []
-        if self.wait_for_recorder and not self._recorder_ready():
-            missing.append("the recorder (wait_for_recorder)")
-        if not self.expect_coordinator:
-            return missing
-        if self.count_publishers(t.teams) < 1:
-            missing.append("the coordinator (no teams publisher; or expect_coordinator:=false)")
-        processes = -(-self.config.n_predators // self.robots_per_process)
-        readers = processes + 1  # every robot process and the coordinator
-        have = self.state_pub.get_subscription_count()
-        if have < readers and not silent:
-            missing.append(f"world_state readers: {have} of {readers} (one a robot process, "
-                           f"robots_per_process={self.robots_per_process}, and the "
-                           "coordinator)")
-        return missing
-
-    def _recorder_ready(self) -> bool:
-        """The recorder subscribes to every topic of the run (per-robot ones as they
-        appear); a short episode could end before it has, so the world waits."""
-        t = self.topics
-        wanted = {t.map, t.world_state, t.captures, t.markers, t.sightings,
-                  self._run_config_topic}
-        wanted |= {t.action(i) for i in range(self.config.n_predators)}
-        wanted |= {t.observation(i) for i in range(self.config.n_predators)}
-        if self.expect_coordinator:
-            wanted |= {t.teams, t.attributes}
-        try:
-            listened = self.get_subscriber_names_and_types_by_node(
-                "recorder", t.prefix or "/")
-        except Exception:  # the recorder is not in the graph (yet)
-            return False
-        return wanted <= {name for name, _ in listened}
-
-    def _wait_for_graph(self) -> None:
-        now = self._now()
-        if not self._graph_ready():
-            self._ready_since = None
-            if now - self._started > self.startup_timeout:
-                self.get_logger().error(
-                    f"not discovered within startup_timeout={self.startup_timeout:g} s: "
-                    f"{'; '.join(self._missing_from_graph())}; starting without them")
-                self._begin_tick()
-            return
-        if self._ready_since is None:
-            self._ready_since = now
-        elif now - self._ready_since >= self.start_grace:
-            self.get_logger().info("every robot discovered; tick 0")
-            self._begin_tick()
 
     # -- the tick ----------------------------------------------------------------------
     def _begin_tick(self) -> None:
@@ -439,10 +380,6 @@ class WorldNode(WorldFaults, Node):
     @staticmethod
     def _now() -> float:
         return time.monotonic()
-
-
-def _id_list(ids: list[int]) -> str:
-    return ", ".join(map(str, ids))
 
 
 LINGER = 1.0  # s of spinning after the final state, so late readers get it
