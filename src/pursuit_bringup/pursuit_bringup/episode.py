@@ -77,10 +77,7 @@ class HeadlessEpisode:
         self.config = config.validate()
         self.world = World(config.world)
         self.metrics = EpisodeMetrics.for_config(config.world)
-        # Set-up, as the nodes do at start-up. Not the whole distance table of a large
-        # map (``Grid.hold_whole_table``): at 128 x 128 it made ticks 1.6 x faster but
-        # cost more set-up than it saved, with 64 robots and with 512 (docs/performance.md).
-        grid = self.world.grid.build_tables()
+        grid = self.world.grid.build_tables()  # set-up, as the nodes do at start-up
         # The robots' sight table is the world's (same radius and rule): a 128 x 128 map
         # has 16,384 frozensets in one, which every full garbage collection walks.
         context = MapContext.build(grid, config.predator, self.world.sight)

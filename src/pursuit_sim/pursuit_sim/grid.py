@@ -17,7 +17,7 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import breadth_first_order, shortest_path
 
-from .bitset_bfs import bitset_distance_table, bitset_eccentricity
+from .eccentricity import bitset_eccentricity
 
 STAY, NORTH, EAST, SOUTH, WEST = range(5)
 ACTIONS = (STAY, NORTH, EAST, SOUTH, WEST)
@@ -28,9 +28,6 @@ UNREACHABLE = np.iinfo(np.int32).max
 EAGER_CELLS = 4096  # maps up to 64 x 64 compute every distance row up front
 _INT32 = next(code for code in "ilh" if array(code).itemsize == 4)  # the rows' type code
 ROW_BUDGET = 64 * 2**20  # at most this many cached distances (list entries) on larger maps
-# The largest map whose whole distance table a process may hold when asked to
-# (``build_tables(whole_table=True)``): int32, 1 GiB at 128 x 128.
-WHOLE_TABLE_CELLS = 128 * 128
 
 
 class Grid:
@@ -53,47 +50,17 @@ class Grid:
         self.blocked_flat = self.blocked.ravel()
         self.n_cells = self.width * self.height
 
-    def build_tables(self, whole_table: bool = False) -> Grid:
+    def build_tables(self) -> Grid:
         """Build now the per-map tables that every tick reads (moves, neighbours, the
         graph, and on maps up to ``EAGER_CELLS`` every distance row), so that start-up
         pays for them, not the first ticks: over ROS each robot built its rows in ticks
         0 and 1, which took 132 and 186 ms of a recorded 10-robot run whose median tick
         was 25 ms (``bench/bench_first_ticks.py``). Larger maps compute their rows on
-        use, as before, unless ``whole_table``: then a map of up to
-        ``WHOLE_TABLE_CELLS`` gets its whole table now (``hold_whole_table``)."""
-        if whole_table and EAGER_CELLS < self.n_cells <= WHOLE_TABLE_CELLS:
-            self.hold_whole_table()
+        use, as before."""
         for table in ("free_cells", "_move_table", "moves", "_neighbours", "xy", "_graph",
                       "distance_rows", "near_rows"):
             getattr(self, table)
         return self
-
-    def hold_whole_table(self) -> None:
-        """Compute every path length now, by bit-parallel BFSs (``bitset_bfs``), and
-        answer every later look-up from that table: ``distance_rows`` then holds a row
-        (a memoryview of the table: indexing gives a Python int) for every cell, and
-        ``near_rows`` is the same rows, so no tick searches.
-
-        At 128 x 128 it is 1 GiB and 7 to 10 s of set-up on a loaded 2-core machine.
-        The scale scenario's ticks ran 1.6 x faster, but a whole episode took as long
-        with 512 robots (45 ticks) and longer with 64 (292 ticks), so no runner asks
-        for it; a long run on a large map in one process may (docs/performance.md,
-        "Sixth round").
-        Lengths are the same either way."""
-        if "distance_table" in self.__dict__:
-            return
-        if self.n_cells > WHOLE_TABLE_CELLS:
-            raise ValueError(f"a whole distance table is kept for maps of at most "
-                             f"{WHOLE_TABLE_CELLS} cells, this one has {self.n_cells}")
-        moves = np.where(self.blocked_flat[:, None], -1, self._move_table[:, 1:])
-        table, deepest = bitset_distance_table(moves, self.free_cells, self.n_cells,
-                                               UNREACHABLE)
-        table.setflags(write=False)
-        rows = self.distance_rows
-        rows.clear()
-        rows.update((cell, memoryview(row)) for cell, row in enumerate(table))
-        rows.hold_all()
-        self.__dict__.update(distance_table=table, near_rows=rows, diameter=deepest)
 
     # -- coordinates -----------------------------------------------------------------
     def index(self, x: int, y: int) -> int:
@@ -324,7 +291,7 @@ class Grid:
         """The longest shortest path between two connected free cells (0 if none).
 
         Small maps read the table; large ones run bit-parallel BFSs from the free cells,
-        256 at a time (``bitset_bfs.bitset_eccentricity``): about 2 s at 128 x 128 here,
+        256 at a time (``eccentricity.bitset_eccentricity``): about 2 s at 128 x 128 here,
         19 s at 200 x 200 (the work grows with the cells squared).
         """
         free = self.free_cells
@@ -352,14 +319,13 @@ class Grid:
         of robots)."""
         sources = np.asarray(sources, dtype=np.int64)
         targets = np.asarray(targets, dtype=np.int64)
-        rows = self.distance_rows  # (on a small map this builds the table)
-        table = self.__dict__.get("distance_table")  # small maps', or a held whole one
-        if table is not None:
-            return table[sources, targets].astype(np.int64)
+        if self.n_cells <= EAGER_CELLS:  # the table exists: its rows are the tuples
+            return self.distance_table[sources, targets].astype(np.int64)
         out = np.empty(sources.size, dtype=np.int64)
         order = np.argsort(sources, kind="stable")
         by_source = sources[order]
         cuts = (np.flatnonzero(by_source[1:] != by_source[:-1]) + 1).tolist()
+        rows = self.distance_rows
         for start, end in zip([0, *cuts], [*cuts, sources.size], strict=True):
             if start == end:
                 continue
@@ -419,10 +385,6 @@ class DistanceRows(dict):
         super().__init__()
         self._grid = grid
         self._max_rows = max(1, ROW_BUDGET // max(1, grid.n_cells))
-
-    def hold_all(self) -> None:
-        """Never drop a row again (every row is in, from the whole table)."""
-        self._max_rows = self._grid.n_cells + 1
 
     def __missing__(self, cell: int) -> Sequence[int]:
         if len(self) >= self._max_rows:

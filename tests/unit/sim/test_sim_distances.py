@@ -1,6 +1,6 @@
-"""Path distances on large maps: rows on demand, the bit-parallel diameter and the
-bit-parallel whole table give exactly what the all-pairs table gives (scipy's table is
-the reference, built here on maps small enough for it)."""
+"""Path distances on large maps: rows on demand and the bit-parallel diameter give
+exactly what the all-pairs table gives (the table is the reference, built here on maps
+small enough for it)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from scipy.sparse.csgraph import shortest_path
 
 from pursuit_sim import grid as grid_module
-from pursuit_sim.bitset_bfs import bitset_distance_table, bitset_eccentricity
+from pursuit_sim.eccentricity import bitset_eccentricity
 from pursuit_sim.grid import UNREACHABLE, DistanceRows, Grid, tree_length
 from pursuit_sim.obstacles import generate_obstacles
 
@@ -54,44 +54,6 @@ def test_rows_table_and_diameter_match_the_undirected_reference(seed, width, hei
     assert bitset_eccentricity(moves, grid.free_cells, grid.n_cells) == expected
     # Passes of 64 sources: most of these maps take several, whose largest depth wins.
     assert bitset_eccentricity(moves, grid.free_cells, grid.n_cells, chunk_words=1) == expected
-    for words in (1, 4):
-        whole, deepest = bitset_distance_table(moves, grid.free_cells, grid.n_cells,
-                                               UNREACHABLE, chunk_words=words)
-        assert whole.dtype == np.int32 and (whole == table).all()
-        assert deepest == expected
-
-
-@settings(max_examples=10, deadline=None)
-@given(seed=st.integers(0, 10_000), ratio=st.sampled_from([0.0, 0.1, 0.4]),
-       topology=st.sampled_from(["torus", "bounded"]))
-def test_a_whole_table_held_answers_every_row_and_near_row(seed, ratio, topology):
-    grid = _grid(seed, 70, 60, ratio, topology)  # 4200 cells: above the eager size
-    assert grid.build_tables(whole_table=True) is grid
-    rows = grid.distance_rows
-    assert grid.near_rows is rows and len(rows) == grid.n_cells
-    free = grid.free_cells
-    # Rows of free cells from several passes, the last (short) one, and obstacles.
-    cells = [*free[::97].tolist(), int(free[-1])]
-    cells += np.flatnonzero(grid.blocked_flat)[:5].tolist()
-    for cell in cells:
-        assert list(rows[cell]) == grid.distance_row(cell).tolist()
-        assert rows[cell][cell] == 0
-    moves = np.where(grid.blocked_flat[:, None], -1, grid._move_table[:, 1:])
-    assert grid.diameter == bitset_eccentricity(moves, free, grid.n_cells)
-    np.testing.assert_array_equal(
-        grid.pair_lengths(np.array(cells), np.array(cells[::-1])),
-        [rows[a][b] for a, b in zip(cells, cells[::-1], strict=True)])
-
-
-def test_a_whole_table_is_refused_past_its_size_and_not_built_for_small_maps(monkeypatch):
-    grid = _grid(1, 80, 70, 0.1, "torus")
-    monkeypatch.setattr(grid_module, "WHOLE_TABLE_CELLS", grid.n_cells - 1)
-    with pytest.raises(ValueError, match="at most 5599 cells, this one has 5600"):
-        grid.hold_whole_table()
-    grid.build_tables(whole_table=True)  # too large for it: rows on demand, as before
-    assert "distance_table" not in vars(grid) and len(grid.distance_rows) == 0
-    small = _grid(1, 36, 25, 0.1, "torus").build_tables(whole_table=True)
-    assert isinstance(small.distance_rows[0], tuple)  # the small maps' own rows
 
 
 def test_a_large_map_uses_rows_on_demand_within_the_budget(monkeypatch):
