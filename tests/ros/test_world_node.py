@@ -267,3 +267,27 @@ def test_what_tick_0_waits_for_is_named(ros_context):
     finally:
         node.destroy_node()
         alone.destroy_node()
+
+
+def test_a_second_world_on_the_domain_is_refused_and_twin_robot_ids_are_named(
+        ros_context, executor):
+    """Before tick 0: two worlds on one domain would share the robots' answers (refused,
+    as run_pursuit.sh refuses before it starts anything); two writers of one robot's
+    action are two robots started with one id (named once)."""
+    first, second = world(ros_context), world(ros_context)
+    twins = Node("twins", context=ros_context)
+    for _ in range(2):
+        twins.create_publisher(PredatorAction, Topics().action(1), WATCHED_QOS)
+    for node in (first, second, twins):
+        executor.add_node(node)
+    try:
+        def refused(node):
+            return getattr(node, "refusal", None) is not None  # set by refuse() only
+
+        assert spin_until(executor, lambda: refused(first) and refused(second)
+                          and first.__dict__.get("twins_named") == {1}, timeout=10.0)
+        assert "another world publishes /pursuit/world_state on ROS_DOMAIN_ID" in str(
+            second.refusal)
+    finally:
+        for node in (first, second, twins):
+            node.destroy_node()

@@ -4,10 +4,17 @@ Mixed into ``WorldNode`` (as ``WorldFaults`` is). Tick 0 waits for every robot's
 ``action`` writer and ``observation`` reader, the coordinator's ``teams`` writer and
 enough ``world_state`` readers (one a robot process and the coordinator), the recorder
 when asked (``wait_for_recorder``), then ``start_grace``; past ``startup_timeout`` it
-starts without what is missing and names it.
+starts without what is missing and names it. Meanwhile it looks for what would spoil
+the run: another world on the domain (refused: its robots would answer both), and a
+robot id with two ``action`` writers (named: two robots started with one id).
 """
 
 from __future__ import annotations
+
+import os
+
+from .ros_interface import refuse
+from .ros_parameters import ParameterError
 
 
 class WorldStartup:
@@ -58,6 +65,9 @@ class WorldStartup:
 
     def _wait_for_graph(self) -> None:
         now = self._now()
+        self._name_twin_robots()
+        if self._another_world():
+            return
         if not self._graph_ready():
             self._ready_since = None
             if now - self._started > self.startup_timeout:
@@ -71,6 +81,30 @@ class WorldStartup:
         elif now - self._ready_since >= self.start_grace:
             self.get_logger().info("every robot discovered; tick 0")
             self._begin_tick()
+
+    def _another_world(self) -> bool:
+        """Two worlds on one domain: refused in one line (``run_pursuit.sh`` checks this
+        before it starts anything; a world started by hand did not)."""
+        topic = self.topics.world_state
+        if self.count_publishers(topic) <= 1:
+            return False
+        domain = os.environ.get("ROS_DOMAIN_ID") or "0"
+        refuse(self, ParameterError(
+            f"another world publishes {topic} on ROS_DOMAIN_ID {domain}: two pursuits on "
+            "one host need two ROS_DOMAIN_IDs (or another prefix)"))
+        return True
+
+    def _name_twin_robots(self) -> None:
+        """A robot id with two ``action`` writers, said once per id: the world takes the
+        first action a tick and drops the other as a duplicate, so the run goes on, but
+        two robots believe they are robot i."""
+        named = self.__dict__.setdefault("twins_named", set())
+        for i in range(self.config.n_predators):
+            writers = self.count_publishers(self.topics.action(i))
+            if writers > 1 and i not in named:
+                named.add(i)
+                self.get_logger().error(f"predator {i}'s action has {writers} writers: two "
+                                        f"robots started with id {i}?")
 
 
 def _id_list(ids: list[int]) -> str:
