@@ -237,3 +237,21 @@ def test_a_signal_while_waiting_for_the_graph_stops_the_node_in_one_line(
     lines = [line for line in output.splitlines() if line.strip()]
     assert status == 0, output
     assert lines == [f"{prog}: stopped by {sig.name}"], output
+
+
+def test_a_policy_trained_in_another_setting_is_named_once(ros_context, executor):
+    """As the headless runner warns: the committed joint policy was trained on the
+    paper's 36 x 25 map with 10 robots, this world is 12 x 10 with 2."""
+    fake = Node("fake_world", context=ros_context)
+    pub = fake.create_publisher(String, "/pursuit/run_config", MAP_QOS)
+    pub.publish(String(data=json.dumps({"world": asdict(CONFIG.world)})))
+    lone = robot(ros_context, 0)
+    for node in (fake, lone):
+        executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: lone.agreed, 10.0)
+        named = {name: (trained, now) for name, trained, now in lone.trained_elsewhere}
+        assert named["width"] == (36, 12) and named["n_predators"] == (10, 2)
+    finally:
+        fake.destroy_node()
+        lone.destroy_node()

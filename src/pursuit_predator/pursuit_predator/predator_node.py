@@ -108,6 +108,7 @@ class PredatorNode(PredatorFaults, Node):
         self.refusal: ParameterError | None = None  # raised by the spin loop (refuse)
         self.agreed = False  # the world's run_config checked (MUST_AGREE)
         self.taken_from_world: list[str] = []
+        self.trained_elsewhere: list[tuple] = []  # (setting, trained, this run's) of the policy
         self._given = given_parameters(self)
         self._blocked = None  # the map, kept for a rebuild once the world's values are in
         self._make_endpoints()
@@ -166,6 +167,7 @@ class PredatorNode(PredatorFaults, Node):
             refuse(self, error)
             return
         self.agreed = True
+        self._warn_if_trained_elsewhere(world)
         if not adopted:
             self._announce_if_ready()
             return
@@ -179,6 +181,20 @@ class PredatorNode(PredatorFaults, Node):
         if self.brain is not None and set(adopted) - {"n_predators"}:
             self.brain = self._build_brain(self._blocked)
         self._announce_if_ready()
+
+    def _warn_if_trained_elsewhere(self, world: dict) -> None:
+        """The headless runner's warning (``headless.setting_warning``), once: where the
+        world's setting differs from the one the policy was trained in (the map and the
+        teams; a hand-started world's run_config holds no team strategy to compare)."""
+        if self.policy is None:
+            return
+        trained_strategy = self.policy.training.get("strategy")
+        self.trained_elsewhere = self.policy.setting_differences(world, trained_strategy)
+        if self.trained_elsewhere:
+            items = "; ".join(f"{name} {trained}, here {now}"
+                              for name, trained, now in self.trained_elsewhere)
+            self.get_logger().warning(f"the {self.motion} policy was trained in another "
+                                      f"setting ({items}); using it anyway")
 
     # -- inputs ------------------------------------------------------------------------
     def _on_map(self, message: OccupancyGrid) -> None:
