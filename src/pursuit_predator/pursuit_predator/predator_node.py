@@ -16,7 +16,6 @@ import pursuit_sim.ros_signals  # noqa: F401 - first: notes a signal during the 
 
 # isort: split
 import sys
-from dataclasses import replace
 
 from nav_msgs.msg import OccupancyGrid
 from pursuit_msgs.msg import (
@@ -47,7 +46,7 @@ from pursuit_sim.ros_interface import (
     teams_from_message,
     to_cell,
 )
-from pursuit_sim.ros_parameters import ParameterError, agree, given_parameters, world_section
+from pursuit_sim.ros_parameters import ParameterError, given_parameters
 from pursuit_sim.ros_world_messages import blocked_from_occupancy
 from pursuit_sim.validation import (
     MAX_CELLS,
@@ -65,6 +64,7 @@ from .brain import PredatorBrain
 from .memory import Sighting as CoreSighting
 from .qlearning.loader import build_motion
 from .ros_predator_faults import PredatorFaults
+from .ros_robot_agreement import RobotAgreement
 from .ros_robot_parameters import declare_robot
 
 COORDINATOR = 0
@@ -75,7 +75,7 @@ MUST_AGREE = ("n_predators", "topology", "radius", "sight_through_obstacles",
               "l1", "l2", "l3", "l4")
 
 
-class PredatorNode(PredatorFaults, Node):
+class PredatorNode(RobotAgreement, PredatorFaults, Node):
     """One robot: senses, broadcasts, waits for teams, acts."""
 
     def __init__(self, **kwargs):
@@ -135,66 +135,6 @@ class PredatorNode(PredatorFaults, Node):
         self.create_subscription(WorldState, t.world_state, self._on_state, PROTOCOL_QOS)
         self.create_subscription(TeamAssignmentArray, t.teams, self._on_teams, WATCHED_QOS,
                                  event_callbacks=self._watch_coordinator())
-
-    # -- agreeing with the world ---------------------------------------------------------
-    def _shared_values(self) -> dict:
-        p, w = self.params, self.weights
-        return {"n_predators": self.expected_predators, "topology": self.topology,
-                "radius": p.radius, "sight_through_obstacles": p.sight_through_obstacles,
-                "l1": w.l1, "l2": w.l2, "l3": w.l3, "l4": w.l4}
-
-    def _on_run_config(self, message: String) -> None:
-        """The world's configuration (latched): a MUST_AGREE value this robot was given
-        must equal the world's, else the robot refuses in one line before it announces
-        its action topic; a value left unset is taken from the world. The brain is
-        rebuilt if the map came first and a value it was built with changed."""
-        if self.agreed or self.refusal is not None:
-            return
-        world = world_section(message.data)
-        if world is None:
-            self._drop("invalid", "run_config: not the world's JSON")
-            return
-        own = self._shared_values()
-        # Once the robot has sensed (a late run_config) nothing can be taken any more.
-        given = self._given if self.sensed_tick is None else set(own)
-        try:
-            values, adopted = agree(own, given, world)
-            if self.predator_id >= values["n_predators"]:
-                raise ParameterError(f"parameter id must be < n_predators "
-                                     f"({values['n_predators']}, the world's), got "
-                                     f"{self.predator_id}")
-        except ParameterError as error:
-            refuse(self, error)
-            return
-        self.agreed = True
-        self._warn_if_trained_elsewhere(world)
-        if not adopted:
-            self._announce_if_ready()
-            return
-        self.taken_from_world = adopted
-        self.expected_predators, self.topology = values["n_predators"], values["topology"]
-        self.params = replace(self.params, radius=values["radius"],
-                              sight_through_obstacles=values["sight_through_obstacles"])
-        self.weights = replace(self.weights, **{k: values[k] for k in ("l1", "l2", "l3", "l4")})
-        self.get_logger().info("the world's " + ", ".join(
-            f"{name} {values[name]}" for name in adopted) + " (left unset here)")
-        if self.brain is not None and set(adopted) - {"n_predators"}:
-            self.brain = self._build_brain(self._blocked)
-        self._announce_if_ready()
-
-    def _warn_if_trained_elsewhere(self, world: dict) -> None:
-        """The headless runner's warning (``headless.setting_warning``), once: where the
-        world's setting differs from the one the policy was trained in (the map and the
-        teams; a hand-started world's run_config holds no team strategy to compare)."""
-        if self.policy is None:
-            return
-        trained_strategy = self.policy.training.get("strategy")
-        self.trained_elsewhere = self.policy.setting_differences(world, trained_strategy)
-        if self.trained_elsewhere:
-            items = "; ".join(f"{name} {trained}, here {now}"
-                              for name, trained, now in self.trained_elsewhere)
-            self.get_logger().warning(f"the {self.motion} policy was trained in another "
-                                      f"setting ({items}); using it anyway")
 
     # -- inputs ------------------------------------------------------------------------
     def _on_map(self, message: OccupancyGrid) -> None:

@@ -1,0 +1,79 @@
+"""The robot node's agreement with the world: the settings every node of a run shares.
+
+Mixed into ``PredatorNode`` (as ``PredatorFaults`` is). The world's latched
+``run_config`` decides: a value this robot was given must equal the world's (else it
+refuses in one line, before it announces its action topic), a value left unset is
+taken from the world; and a policy trained in another setting is named once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from std_msgs.msg import String
+
+from pursuit_sim.ros_interface import refuse
+from pursuit_sim.ros_parameters import ParameterError, agree, world_section
+
+
+class RobotAgreement:
+    """``_on_run_config`` and what it reads (the node's parameters, brain and policy)."""
+
+    def _shared_values(self) -> dict:
+        p, w = self.params, self.weights
+        return {"n_predators": self.expected_predators, "topology": self.topology,
+                "radius": p.radius, "sight_through_obstacles": p.sight_through_obstacles,
+                "l1": w.l1, "l2": w.l2, "l3": w.l3, "l4": w.l4}
+
+    def _on_run_config(self, message: String) -> None:
+        """The world's configuration (latched): a MUST_AGREE value this robot was given
+        must equal the world's, else the robot refuses in one line before it announces
+        its action topic; a value left unset is taken from the world. The brain is
+        rebuilt if the map came first and a value it was built with changed."""
+        if self.agreed or self.refusal is not None:
+            return
+        world = world_section(message.data)
+        if world is None:
+            self._drop("invalid", "run_config: not the world's JSON")
+            return
+        own = self._shared_values()
+        # Once the robot has sensed (a late run_config) nothing can be taken any more.
+        given = self._given if self.sensed_tick is None else set(own)
+        try:
+            values, adopted = agree(own, given, world)
+            if self.predator_id >= values["n_predators"]:
+                raise ParameterError(f"parameter id must be < n_predators "
+                                     f"({values['n_predators']}, the world's), got "
+                                     f"{self.predator_id}")
+        except ParameterError as error:
+            refuse(self, error)
+            return
+        self.agreed = True
+        self._warn_if_trained_elsewhere(world)
+        if not adopted:
+            self._announce_if_ready()
+            return
+        self.taken_from_world = adopted
+        self.expected_predators, self.topology = values["n_predators"], values["topology"]
+        self.params = replace(self.params, radius=values["radius"],
+                              sight_through_obstacles=values["sight_through_obstacles"])
+        self.weights = replace(self.weights, **{k: values[k] for k in ("l1", "l2", "l3", "l4")})
+        self.get_logger().info("the world's " + ", ".join(
+            f"{name} {values[name]}" for name in adopted) + " (left unset here)")
+        if self.brain is not None and set(adopted) - {"n_predators"}:
+            self.brain = self._build_brain(self._blocked)
+        self._announce_if_ready()
+
+    def _warn_if_trained_elsewhere(self, world: dict) -> None:
+        """The headless runner's warning (``headless.setting_warning``), once: where the
+        world's setting differs from the one the policy was trained in (the map and the
+        teams; a hand-started world's run_config holds no team strategy to compare)."""
+        if self.policy is None:
+            return
+        trained_strategy = self.policy.training.get("strategy")
+        self.trained_elsewhere = self.policy.setting_differences(world, trained_strategy)
+        if self.trained_elsewhere:
+            items = "; ".join(f"{name} {trained}, here {now}"
+                              for name, trained, now in self.trained_elsewhere)
+            self.get_logger().warning(f"the {self.motion} policy was trained in another "
+                                      f"setting ({items}); using it anyway")
