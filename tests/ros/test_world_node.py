@@ -291,3 +291,25 @@ def test_a_second_world_on_the_domain_is_refused_and_twin_robot_ids_are_named(
     finally:
         for node in (first, second, twins):
             node.destroy_node()
+
+
+def test_a_world_whose_robots_are_all_gone_says_why_its_ticks_are_slow(ros_context):
+    """Every tick then waits out its timeouts (a robot may rejoin): said once, and again
+    only after a robot was back, since 46 such ticks looked like a hang."""
+    node = world(ros_context)
+    said: list[str] = []
+
+    class Logger:
+        def warning(self, text: str) -> None:
+            said.append(text)
+
+    node.get_logger = Logger  # the one warning, without rclpy's logging
+    try:
+        node._say_if_nobody_answers(4, [])
+        node._say_if_nobody_answers(5, [])
+        node._say_if_nobody_answers(6, [1])
+        node._say_if_nobody_answers(7, [])
+        assert [text.split(":")[0] for text in said] == ["tick 4", "tick 7"]
+        assert "no robot is online" in said[0] and "action_timeout=5 s" in said[0]
+    finally:
+        node.destroy_node()

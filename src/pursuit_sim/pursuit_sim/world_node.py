@@ -121,6 +121,7 @@ class WorldNode(WorldStartup, WorldFaults, Node):
         self.interrupted = False  # the episode ended at stop_requested, before its end
         self.stopped_before_start = False  # stop_requested before tick 0: no episode
         self.stop_now = False  # a second signal: no waiting for the tick boundary
+        self._nobody_said = False  # the "no robot is online" warning is out
         self._ready_since: float | None = None
         self._started = self._now()
         self._last_tick_time = 0.0
@@ -184,7 +185,9 @@ class WorldNode(WorldStartup, WorldFaults, Node):
         world = self.world
         tick = world.tick
         self._rejoin()
-        self.actions.open(tick, self._expected_robots())
+        expected = self._expected_robots()
+        self._say_if_nobody_answers(tick, expected)
+        self.actions.open(tick, expected)
         self.teams_inbox.open(tick, {COORDINATOR} if self._coordinator_expected() else set())
         stamp = self._stamp()
         self.state_pub.publish(self._state_message(stamp))
@@ -198,6 +201,17 @@ class WorldNode(WorldStartup, WorldFaults, Node):
             self._first_tick_time = self._now()
         self.deadline.start()
         self._last_tick_time = self._now()
+
+    def _say_if_nobody_answers(self, tick: int, expected: list[int]) -> None:
+        """Once each time every robot is offline or gone: the ticks go on at one
+        ``action_timeout`` each (a robot may rejoin, and the evaders still move), which
+        looked like a hang (46 ticks took 226 s after a walk-through killed them all)."""
+        nobody = not expected and self.config.n_predators > 0
+        if nobody and not self._nobody_said:
+            self.get_logger().warning(
+                f"tick {tick}: no robot is online; each tick now waits out its timeouts "
+                f"(up to action_timeout={self.action_timeout:g} s) for one to rejoin")
+        self._nobody_said = nobody
 
     def _publish_markers(self, stamp, force: bool = False) -> None:
         """RViz markers, at most ``markers_hz`` times a second (building them costs more
