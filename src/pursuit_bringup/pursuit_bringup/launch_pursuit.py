@@ -361,7 +361,7 @@ def _refuse_beside_another(folder: Path, ours: bool) -> int:
 
 
 def _stop_everything(group: ProcessGroup, progress, seconds: float = TEARDOWN_SECONDS) -> bool:
-    """Every process first (SIGINT, SIGTERM, SIGKILL), then our own progress node: its
+    """Every process first (SIGTERM, SIGINT, SIGKILL), then our own progress node: its
     DDS teardown can hang (``_close_within``), and while it did, nothing was stopped.
     False when the progress node's close did not finish."""
     group.stop_all()
@@ -403,8 +403,8 @@ def _watch(group: ProcessGroup, progress, timeout: float, signals: Signals,
     deadline = time.monotonic() + timeout
     noted: set[str] = set()
     while world.running:
-        if signals:
-            return STATUS_INTERRUPTED
+        if signals and not (progress.finished or summary_path.exists()):
+            return STATUS_INTERRUPTED  # (after the episode's end a signal changes nothing)
         progress.poll(timeout=0.1)
         for member in group.members:
             if member is world or member.running or member.name in noted:

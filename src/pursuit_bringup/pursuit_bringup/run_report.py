@@ -141,6 +141,8 @@ def finish(folder: Path, status: int, summary_path: Path, *, record: bool,
     if status == 0 and summary is None:
         print("run_pursuit: the world ended without writing summary.json", file=sys.stderr)
         status = 1
+    if status == 0 and summary.get("interrupted"):  # a signal to the world itself
+        status, interrupted = STATUS_INTERRUPTED, interrupted or "the world was stopped"
     complete_bag, bag = bag_report(folder, record, ended)
     figure = None
     if summary is not None and status in (0, STATUS_INTERRUPTED):

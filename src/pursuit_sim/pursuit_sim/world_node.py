@@ -349,12 +349,14 @@ class WorldNode(WorldStartup, WorldFaults, Node):
         self.phase = "finished"
         self.interrupted = not self.metrics.done
         self._end_time = self._now()
-        stamp = self._stamp()
-        self.state_pub.publish(self._state_message(stamp, finished=True))
-        self._publish_markers(stamp, force=True)
+        # The summary first: the final state makes every other node exit, and a
+        # launcher that sees one exit before summary.json exists counts it a death.
         summary = self.summary()
         if self.summary_path:
             write_summary(summary, self.summary_path)
+        stamp = self._stamp()
+        self.state_pub.publish(self._state_message(stamp, finished=True))
+        self._publish_markers(stamp, force=True)
         rate = summary["ticks"] / max(summary["wall_seconds"] or 0.0, 1e-9)
         how = f"interrupted ({self.stop_requested})" if self.interrupted else "over"
         self.get_logger().info(

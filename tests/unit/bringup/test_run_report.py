@@ -1,0 +1,80 @@
+"""run_pursuit.sh's final lines and exit status (run_report.finish), without a graph."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from pursuit_bringup.episode import HeadlessEpisode
+from pursuit_bringup.run_config import RunConfig
+from pursuit_bringup.run_report import STATUS_INTERRUPTED, finish
+
+pytestmark = pytest.mark.unit
+
+CONFIG = RunConfig().with_world(width=12, height=10, n_predators=2, n_evaders=1, max_ticks=30)
+
+
+def _summary_after(ticks: int, interrupted: bool) -> dict:
+    episode = HeadlessEpisode(CONFIG)
+    for _ in range(ticks):
+        episode.step()
+    summary = episode.summary()
+    if interrupted:
+        summary["interrupted"] = True
+    return summary
+
+
+@pytest.mark.parametrize("interrupted, status", [(True, STATUS_INTERRUPTED), (False, 0)])
+def test_a_world_stopped_by_a_signal_of_its_own_is_an_interrupted_run(tmp_path, capsys,
+                                                                       interrupted, status):
+    """SIGTERM to the world process (not to the launcher) ends the episode early and the
+    world exits 0; the run is still interrupted (130), as reliability.md says."""
+    path = tmp_path / "summary.json"
+    path.write_text(json.dumps(_summary_after(5, interrupted)))
+    assert finish(tmp_path, 0, path, record=False, config=CONFIG, ended=[],
+                  interrupted=None) == status
+    out = capsys.readouterr()
+    if interrupted:
+        assert "interrupted (the world was stopped): 5 of 30 ticks" in out.err
+        assert "exit status 130" in out.err
+    else:
+        assert "exit status" not in out.out + out.err
+
+
+class _LingeringWorld:
+    """The world after its final state: still running for a few polls (its linger)."""
+
+    name = "world"
+
+    def __init__(self, polls: int):
+        self.polls = polls
+        self.process = type("Process", (), {"returncode": 0})()
+
+    @property
+    def running(self) -> bool:
+        self.polls -= 1
+        return self.polls >= 0
+
+
+class _Progress:
+    finished, latest_tick = True, 300
+
+    def poll(self, timeout: float = 0.0) -> None:
+        pass
+
+    def say(self, text: str) -> None:
+        print(text)
+
+
+def test_a_signal_after_the_episode_ended_changes_nothing(tmp_path):
+    """Ctrl-C while the world lingers after a complete episode: the run ended (0), it
+    was not interrupted (it said 130 and "interrupted" over a finished episode)."""
+    from pursuit_bringup.launch_pursuit import Signals, _watch
+
+    summary_path = tmp_path / "summary.json"
+    summary_path.write_text("{}")
+    group = type("Group", (), {"members": [_LingeringWorld(polls=3)]})()
+    signals = Signals()
+    signals(2, None)  # SIGINT
+    assert _watch(group, _Progress(), 30.0, signals, [], summary_path) == 0
