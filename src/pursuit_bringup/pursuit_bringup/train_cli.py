@@ -92,30 +92,41 @@ def _replaced(path: Path, write: Callable[[Path], object]) -> None:
         raise
 
 
-@contextlib.contextmanager
-def _signals_held() -> Iterator[None]:
-    """Ctrl-C and SIGTERM ignored while the outputs are written (a second or two), so
-    that the policy and its curve are written together, never one without the other."""
-    previous = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield
-    finally:
-        for s, handler in previous.items():
-            signal.signal(s, handler)
+class _Stop:
+    """The SIGINT and SIGTERM handler of a training: while episodes run it raises
+    KeyboardInterrupt (``train`` keeps the finished episodes); from the end of the last
+    episode, and while outputs are written, it only notes the signal, so the policy and
+    its curve are written whole and the run still ends with status 130."""
+
+    def __init__(self) -> None:
+        self.raising = True
+        self.signal: str | None = None
+
+    def __call__(self, signum, _frame) -> None:
+        self.signal = self.signal or signal.Signals(signum).name
+        if self.raising:
+            raise KeyboardInterrupt
+
+    @contextlib.contextmanager
+    def held(self) -> Iterator[None]:
+        raising, self.raising = self.raising, False
+        try:
+            yield
+        finally:
+            self.raising = raising
+
+
+_STOP = _Stop()
 
 
 def _save(run: TrainingRun, out: Path, title: str) -> str:
     """The policy, its curve CSV and PNG (each atomically); the policy's SHA-256."""
     csv_path, png_path = _stems(out)
-    with _signals_held():
+    with _STOP.held():
         digest = run.policy.save(out)
         _replaced(csv_path, lambda path: write_rows_csv(run.curve, path, CURVE_COLUMNS))
         _replaced(png_path, lambda path: plot_curve(run.curve, path, title))
     return digest
-
-
-def _interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
 
 
 def _after_ctrl_c() -> str:
@@ -123,7 +134,9 @@ def _after_ctrl_c() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    previous = signal.signal(signal.SIGTERM, _interrupt)  # a kill stops as Ctrl-C does
+    _STOP.raising, _STOP.signal = True, None
+    # a kill stops as Ctrl-C does
+    previous = {s: signal.signal(s, _STOP) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         return _main(argv)
     except KeyboardInterrupt:  # before the first episode: nothing to keep
@@ -132,7 +145,8 @@ def main(argv: list[str] | None = None) -> int:
               "written", file=sys.stderr)
         return 130
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for s, handler in previous.items():
+            signal.signal(s, handler)
 
 
 def _main(argv: list[str] | None) -> int:
@@ -165,6 +179,8 @@ def _main(argv: list[str] | None) -> int:
     with tqdm(total=args.episodes, desc=f"train {learner}", unit="ep", file=sys.stderr,
               mininterval=0.1 if sys.stderr.isatty() else 30) as bar:
         def progress(row):
+            if row["episode"] == args.episodes - 1:
+                _STOP.raising = False  # the training is whole: a signal now is only noted
             bar.set_postfix(ticks=row["ticks"], reward=row["total_reward"],
                             table=row["table_size"], refresh=False)
             bar.update(1)
@@ -185,6 +201,10 @@ def _main(argv: list[str] | None) -> int:
     print(f"{out}: {learner} policy, {run.policy.table.size()} learned values, {size} bytes, "
           f"sha256 {digest[:16]}; {args.episodes} episodes in {seconds:.0f} s; curve "
           f"{csv_path}, {png_path}")
+    if _STOP.signal:
+        print(f"{PROG}: interrupted ({_STOP.signal}) after the last episode; the policy "
+              "and its curve are written whole", file=sys.stderr)
+        return 130
     return 0
 
 

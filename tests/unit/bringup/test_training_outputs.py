@@ -141,3 +141,34 @@ def test_progress_into_a_log_file_is_not_redrawn_every_episode(tmp_path, monkeyp
     assert train_cli.main(["--motion", "factored", "--episodes", "40", *TINY,
                            "--out", str(tmp_path / "p.json.gz")]) == 0
     assert log.getvalue().count("\r") <= 3, log.getvalue()
+
+
+@pytest.mark.parametrize("when", ["after the last episode", "while saving"])
+def test_a_signal_after_the_last_episode_still_writes_the_whole_training(monkeypatch, tmp_path,
+                                                                        capsys, when):
+    """A Ctrl-C once the last episode has ended (train returning, the bar closing, the
+    files being written) is noted, not raised: the full policy and its curve are written,
+    and the run still says it was interrupted (130). It lost every episode before."""
+    real_train = train_cli.train
+
+    def train_then_sigint(*args, **kwargs):
+        run = real_train(*args, **kwargs)
+        if when == "after the last episode":
+            os.kill(os.getpid(), signal.SIGINT)
+        return run
+
+    monkeypatch.setattr(train_cli, "train", train_then_sigint)
+    if when == "while saving":
+        real_save = train_cli._replaced
+
+        def replaced_then_sigint(path, write):
+            os.kill(os.getpid(), signal.SIGINT)
+            return real_save(path, write)
+        monkeypatch.setattr(train_cli, "_replaced", replaced_then_sigint)
+    out = tmp_path / "p.json.gz"
+    status = train_cli.main(["--motion", "factored", "--episodes", "2", *TINY, "--out",
+                             str(out)])
+    assert status == 130
+    assert "interrupted (SIGINT) after the last episode" in capsys.readouterr().err
+    assert load_policy(out).training["episodes"] == 2
+    assert out.with_name("p.curve.csv").exists() and out.with_name("p.curve.png").exists()
