@@ -107,14 +107,21 @@ class _Stage:
 
     episode: HeadlessEpisode | None = None
     writing = False
+    written: Path | None = None  # --out, once write_outputs has returned
 
     def where(self) -> str:
+        """Where the interrupt came, and what that leaves (``write_outputs`` is all or
+        nothing: its files exist only once it has returned)."""
+        if self.written is not None:
+            return (f"after the episode and its outputs ({', '.join(OUTPUTS)} in "
+                    f"{self.written}, complete)")
         if self.episode is None:
-            return "before the first tick"
+            return "before the first tick; no summary, nothing written"
         m, w = self.episode.metrics, self.episode.config.world
         if self.writing:
-            return f"while writing the outputs (the episode had ended at tick {m.ticks})"
-        return f"at tick {m.ticks} of {w.max_ticks}"
+            return (f"while writing the outputs (the episode had ended at tick {m.ticks}); "
+                    f"no summary, nothing written")
+        return f"at tick {m.ticks} of {w.max_ticks}; no summary, nothing written"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -124,8 +131,7 @@ def main(argv: list[str] | None = None) -> int:
         return _main(argv, stage)
     except KeyboardInterrupt:
         fresh = "\n" if sys.stderr.isatty() else ""  # ends a terminal's progress line
-        print(f"{fresh}{PROG}: interrupted {stage.where()}; no summary, nothing written",
-              file=sys.stderr)
+        print(f"{fresh}{PROG}: interrupted {stage.where()}", file=sys.stderr)
         return 130
     finally:
         signal.signal(signal.SIGTERM, previous)
@@ -147,7 +153,7 @@ def _main(argv: list[str] | None, stage: _Stage) -> int:
     if args.out:
         stage.writing = True
         write_outputs(episode, summary, Path(args.out))
-        stage.writing = False
+        stage.written = Path(args.out)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:

@@ -165,3 +165,22 @@ def test_a_policy_of_another_setting_runs_with_one_warning(tmp_path, capsys):
     assert capsys.readouterr().err == (
         f"experiment.sh run: warning: the joint policy {path} was trained in another "
         "setting (--strategy random, here association); using it anyway\n")
+
+
+def test_an_interrupt_after_the_outputs_are_written_says_they_are(tmp_path, monkeypatch,
+                                                                  capsys):
+    """Ctrl-C in the last line's print, after write_outputs returned: the three files are
+    complete, and the line says so (it said "no summary, nothing written")."""
+    out = tmp_path / "ep"
+    real_print = print
+
+    def print_or_stop(*args, **kwargs):
+        if args and "trajectory" in str(args[0]):  # the closing line of a finished run
+            raise KeyboardInterrupt
+        real_print(*args, **kwargs)
+
+    monkeypatch.setattr(headless, "print", print_or_stop, raising=False)
+    assert headless.main([*TINY, "--out", str(out)]) == 130
+    err = capsys.readouterr().err
+    assert "interrupted after the episode and its outputs" in err and "complete" in err
+    assert sorted(p.name for p in out.iterdir()) == sorted(headless.OUTPUTS)
