@@ -255,3 +255,25 @@ def test_a_policy_trained_in_another_setting_is_named_once(ros_context, executor
     finally:
         fake.destroy_node()
         lone.destroy_node()
+
+
+def test_a_robot_reading_sightings_itself_sizes_its_queue_for_the_worlds_team(ros_context,
+                                                                               executor):
+    """Without a coordinator a robot reads every robot's sightings; its queue keeps some
+    per writer (fan_in_qos), so n_predators taken from the world resizes it."""
+    from pursuit_sim.ros_interface import fan_in_qos
+
+    fake = Node("fake_world", context=ros_context)
+    pub = fake.create_publisher(String, "/pursuit/run_config", MAP_QOS)
+    pub.publish(String(data=json.dumps({"world": {"n_predators": 60}})))
+    lone = robot(ros_context, 0, expect_coordinator=False)
+    before = lone._direct_sub.qos_profile.depth
+    for node in (fake, lone):
+        executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: lone.agreed, 10.0)
+        assert lone.expected_predators == 60
+        assert lone._direct_sub.qos_profile.depth == fan_in_qos(60).depth > before
+    finally:
+        fake.destroy_node()
+        lone.destroy_node()

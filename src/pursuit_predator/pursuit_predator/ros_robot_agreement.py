@@ -62,6 +62,11 @@ class RobotAgreement:
             f"{name} {values[name]}" for name in adopted) + " (left unset here)")
         if self.brain is not None and set(adopted) - {"n_predators"}:
             self.brain = self._build_brain(self._blocked)
+        if "n_predators" in adopted and self._direct_sub is not None:
+            # its depth is per writer (fan_in_qos), made for the default team size
+            self.destroy_subscription(self._direct_sub)
+            self._direct_sub = None
+            self._direct_sightings(True)
         self._announce_if_ready()
 
     def _warn_if_trained_elsewhere(self, world: dict) -> None:
