@@ -36,15 +36,14 @@ from pursuit_sim.ros_interface import (
     finished_and_exiting,
     refuse,
     run_node,
+    settle_with_world,
     steady_timer,
 )
 from pursuit_sim.ros_parameters import (
     ParameterError,
-    agree,
     declare_dataclass,
     declare_value,
     given_parameters,
-    world_section,
 )
 from pursuit_sim.validation import (
     MAX_CELLS,
@@ -130,25 +129,12 @@ class CoordinatorNode(Node):
         """The world's configuration (latched): a MUST_AGREE value this node was given
         must equal the world's, else it refuses in one line before it announces its
         teams topic; a value left unset is taken from the world."""
-        if self.agreed or self.refusal is not None:
-            return
-        world = world_section(message.data)
-        if world is None:
-            self._drop("invalid", "run_config: not the world's JSON")
-            return
         own = {"seed": self.seed, "n_predators": self.expected_predators}
         # Once a tick was formed (a late run_config) nothing can be taken any more.
-        given = self._given if self.tick is None else set(own)
-        try:
-            values, adopted = agree(own, given, world)
-        except ParameterError as error:
-            refuse(self, error)
+        settled = settle_with_world(self, message.data, own, frozen=self.tick is not None)
+        if settled is None:
             return
-        self.agreed = True
-        if adopted:
-            self.taken_from_world = adopted
-            self.get_logger().info("the world's " + ", ".join(
-                f"{name} {values[name]}" for name in adopted) + " (left unset here)")
+        _, values, adopted = settled
         if "seed" in adopted:
             self.seed = values["seed"]
             self.coordinator = Coordinator(self.params, coordinator_rng(self.seed),

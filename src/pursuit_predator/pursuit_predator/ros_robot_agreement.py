@@ -12,8 +12,8 @@ from dataclasses import replace
 
 from std_msgs.msg import String
 
-from pursuit_sim.ros_interface import refuse
-from pursuit_sim.ros_parameters import ParameterError, agree, world_section
+from pursuit_sim.ros_interface import settle_with_world
+from pursuit_sim.ros_parameters import ParameterError
 
 
 class RobotAgreement:
@@ -30,36 +30,21 @@ class RobotAgreement:
         must equal the world's, else the robot refuses in one line before it announces
         its action topic; a value left unset is taken from the world. The brain is
         rebuilt if the map came first and a value it was built with changed."""
-        if self.agreed or self.refusal is not None:
-            return
-        world = world_section(message.data)
-        if world is None:
-            self._drop("invalid", "run_config: not the world's JSON")
-            return
-        own = self._shared_values()
         # Once the robot has sensed (a late run_config) nothing can be taken any more.
-        given = self._given if self.sensed_tick is None else set(own)
-        try:
-            values, adopted = agree(own, given, world)
-            if self.predator_id >= values["n_predators"]:
-                raise ParameterError(f"parameter id must be < n_predators "
-                                     f"({values['n_predators']}, the world's), got "
-                                     f"{self.predator_id}")
-        except ParameterError as error:
-            refuse(self, error)
+        settled = settle_with_world(self, message.data, self._shared_values(),
+                                    frozen=self.sensed_tick is not None,
+                                    check=self._check_id)
+        if settled is None:
             return
-        self.agreed = True
+        world, values, adopted = settled
         self._warn_if_trained_elsewhere(world)
         if not adopted:
             self._announce_if_ready()
             return
-        self.taken_from_world = adopted
         self.expected_predators, self.topology = values["n_predators"], values["topology"]
         self.params = replace(self.params, radius=values["radius"],
                               sight_through_obstacles=values["sight_through_obstacles"])
         self.weights = replace(self.weights, **{k: values[k] for k in ("l1", "l2", "l3", "l4")})
-        self.get_logger().info("the world's " + ", ".join(
-            f"{name} {values[name]}" for name in adopted) + " (left unset here)")
         if self.brain is not None and set(adopted) - {"n_predators"}:
             self.brain = self._build_brain(self._blocked)
         if "n_predators" in adopted and self._direct_sub is not None:
@@ -68,6 +53,12 @@ class RobotAgreement:
             self._direct_sub = None
             self._direct_sightings(True)
         self._announce_if_ready()
+
+    def _check_id(self, values: dict) -> None:
+        if self.predator_id >= values["n_predators"]:
+            raise ParameterError(f"parameter id must be < n_predators "
+                                 f"({values['n_predators']}, the world's), got "
+                                 f"{self.predator_id}")
 
     def _warn_if_trained_elsewhere(self, world: dict) -> None:
         """The headless runner's warning (``headless.setting_warning``), once: where the

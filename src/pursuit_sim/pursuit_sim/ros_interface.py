@@ -15,6 +15,7 @@ import sys
 import threading
 import time
 from collections.abc import Callable
+from typing import Any
 
 from pursuit_msgs.msg import Cell
 from rclpy.duration import Duration
@@ -27,7 +28,14 @@ from rclpy.qos import (
 )
 
 from . import ros_signals
-from .ros_parameters import ParameterError, built, declare_value, warn_unknown_parameters
+from .ros_parameters import (
+    ParameterError,
+    agree,
+    built,
+    declare_value,
+    warn_unknown_parameters,
+    world_section,
+)
 
 DEFAULT_PREFIX = "/pursuit"
 
@@ -200,6 +208,36 @@ def refuse(node, error: ParameterError) -> None:
     a stack before ``run_main`` could say it in one line. The first one counts."""
     if getattr(node, "refusal", None) is None:
         node.refusal = error
+
+
+def settle_with_world(node, text: str, own: dict[str, Any], frozen: bool,
+                      check: Callable[[dict[str, Any]], None] | None = None,
+                      ) -> tuple[dict, dict[str, Any], list[str]] | None:
+    """A node's side of the world's ``run_config`` (``text``): ``own`` (name -> value)
+    settled by ``agree`` (every value counts as given once ``frozen``: the node has
+    started its ticks and can take nothing more), then ``check``. Returns (the world's
+    section, the values, the names taken from the world, logged) once agreed; None when
+    the node has agreed or refused already, the message is not the world's JSON
+    (dropped and counted), or a value disagrees (refused, ``refuse``)."""
+    if node.agreed or node.refusal is not None:
+        return None
+    world = world_section(text)
+    if world is None:
+        node._drop("invalid", "run_config: not the world's JSON")
+        return None
+    try:
+        values, adopted = agree(own, set(own) if frozen else node._given, world)
+        if check is not None:
+            check(values)
+    except ParameterError as error:
+        refuse(node, error)
+        return None
+    node.agreed = True
+    if adopted:
+        node.taken_from_world = adopted
+        node.get_logger().info("the world's " + ", ".join(
+            f"{name} {values[name]}" for name in adopted) + " (left unset here)")
+    return world, values, adopted
 
 
 def steady_timer(node, period: float, callback):
