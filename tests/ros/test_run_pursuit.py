@@ -142,21 +142,28 @@ def test_an_interrupt_ends_the_episode_and_stops_every_process(tmp_path, signum)
     assert quiet_logs(out) == []
 
 
+def _kill_mid_run(out: Path, name: str, after: float) -> tuple[int, str, str]:
+    """A 150-tick run whose process ``name`` is SIGKILLed ``after`` s past tick 0:
+    (exit status, stdout, stderr)."""
+    process = start_run(out, [*LONG, "--ticks", "150"])
+    try:
+        wait_for_tick_0(process, out)
+        time.sleep(after)
+        os.kill(pid_of(out, name), signal.SIGKILL)
+        stdout, stderr = process.communicate(timeout=120)
+    finally:
+        _stop(process)
+    return process.returncode, stdout, stderr
+
+
 @pytest.mark.faults
 def test_a_robot_killed_mid_run_goes_offline_and_the_run_goes_on(tmp_path):
     """SIGKILL to one robot's process: reported in one line, the run goes on to its end
     without it (docs/reliability.md), summary.json lists it offline, and the exit status
     is 3 (the episode ended, a process did not make it)."""
     out = tmp_path / "run"
-    process = start_run(out, [*LONG, "--ticks", "150"])
-    try:
-        wait_for_tick_0(process, out)
-        time.sleep(0.3)
-        os.kill(pid_of(out, "predator_2"), signal.SIGKILL)
-        stdout, stderr = process.communicate(timeout=120)
-    finally:
-        _stop(process)
-    assert process.returncode == 3, stdout + stderr
+    status, stdout, stderr = _kill_mid_run(out, "predator_2", after=0.3)
+    assert status == 3, stdout + stderr
     assert re.search(r"predator_2 died \(signal 9\) at about tick \d+; the run goes on "
                      r"without it", stderr), stderr
     assert leftovers(str(tmp_path)) == []
@@ -177,15 +184,8 @@ def test_a_killed_recorder_costs_the_bag_only(tmp_path):
     (from a headless re-run, its trajectory hash checked), and the final lines say the
     bag is lost and where the part it wrote is (readable up to its last flush)."""
     out = tmp_path / "run"
-    process = start_run(out, [*LONG, "--ticks", "150"])
-    try:
-        wait_for_tick_0(process, out)
-        time.sleep(0.5)
-        os.kill(pid_of(out, "recorder"), signal.SIGKILL)
-        stdout, stderr = process.communicate(timeout=120)
-    finally:
-        _stop(process)
-    assert process.returncode == 3, stdout + stderr
+    status, stdout, stderr = _kill_mid_run(out, "recorder", after=0.5)
+    assert status == 3, stdout + stderr
     assert "recorder died (signal 9)" in stderr, stderr
     assert leftovers(str(tmp_path)) == []
     assert json.loads((out / "summary.json").read_text())["offline_predators"] == []

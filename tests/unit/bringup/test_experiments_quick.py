@@ -14,6 +14,7 @@ from pathlib import Path
 
 import pytest
 from PIL import Image
+from process_helpers import own_group
 
 from pursuit_bringup.experiments.conditions import FIG3_STRATEGIES, QUICK_EVADERS, QUICK_SEEDS
 from pursuit_bringup.experiments.runner import COLUMNS
@@ -118,10 +119,6 @@ def test_ctrl_c_stops_every_process_and_keeps_the_journal(tmp_path):
     """A terminal's Ctrl-C reaches the whole process group, the workers included: the
     run stops at once (no worker left running the queue), in one line, exit 130."""
     journal = tmp_path / "episodes.jsonl"
-
-    def own_group() -> None:  # a terminal's foreground job: SIGINT at its default
-        signal.signal(signal.SIGINT, signal.SIG_DFL)
-        os.setsid()
 
     process = subprocess.Popen(
         [str(SCRIPT), "table3", "--seeds", "60", "--jobs", "2",

@@ -12,6 +12,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from process_helpers import killed_at_the_end, own_group
 
 from pursuit_bringup import headless
 from pursuit_bringup.run_config import RunConfig
@@ -23,11 +24,6 @@ ROOT = Path(__file__).resolve().parents[3]
 SCRIPT = ROOT / "scripts" / "experiment.sh"
 TINY = ["--width", "14", "--height", "10", "--predators", "5", "--evaders", "2",
         "--ticks", "60", "--motion", "greedy"]
-
-
-def own_group() -> None:  # a terminal's foreground job: SIGINT at its default
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
-    os.setsid()
 
 
 def _read_until(fd: int, marker: bytes, seen: bytes = b"") -> bytes:
@@ -52,17 +48,14 @@ def test_ctrl_c_in_an_episode_is_one_line_and_writes_nothing(tmp_path):
         preexec_fn=own_group, stdout=subprocess.PIPE, stderr=slave, cwd=ROOT)
     os.close(slave)
     try:
-        seen = _read_until(master, b"tick 25/5000")
-        assert b"tick 25/5000" in seen, seen
-        os.killpg(process.pid, signal.SIGINT)
-        status = process.wait(timeout=60)
-        err = _read_until(master, b"\0", seen).decode()
+        with killed_at_the_end(process):
+            seen = _read_until(master, b"tick 25/5000")
+            assert b"tick 25/5000" in seen, seen
+            os.killpg(process.pid, signal.SIGINT)
+            status = process.wait(timeout=60)
+            err = _read_until(master, b"\0", seen).decode()
     finally:
         os.close(master)
-        try:
-            os.killpg(process.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
     assert status == 130, err
     assert "Traceback" not in err
     last = err.strip().splitlines()[-1].split("\r")[-1]
@@ -120,7 +113,7 @@ def test_ctrl_c_while_a_command_starts_is_one_line(tmp_path, command):
                                stderr=subprocess.PIPE, text=True, cwd=ROOT,
                                env={**os.environ, "PYTHONPROFILEIMPORTTIME": "1"})
     lines = []
-    try:
+    with killed_at_the_end(process):
         for line in process.stderr:
             lines.append(line)
             if line.startswith("import time:") and line.split("|")[-1].strip() == "numpy":
@@ -128,11 +121,6 @@ def test_ctrl_c_while_a_command_starts_is_one_line(tmp_path, command):
                 break
         lines += process.stderr.read().splitlines(keepends=True)
         status = process.wait(timeout=60)
-    finally:
-        try:
-            os.killpg(process.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
     said = [line for line in lines if not line.startswith("import time:")]
     err = "".join(said)
     assert status == 130, err

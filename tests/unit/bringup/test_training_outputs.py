@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 import pytest
+from process_helpers import killed_at_the_end, own_group
 
 from pursuit_bringup import train_cli, training
 from pursuit_bringup.run_config import RunConfig
@@ -26,11 +27,6 @@ SCRIPT = ROOT / "scripts" / "experiment.sh"
 TINY = ["--width", "12", "--height", "10", "--predators", "4", "--evaders", "2",
         "--ticks", "60"]
 TINY_WORLD = dict(width=12, height=10, n_predators=4, n_evaders=2, max_ticks=60)
-
-
-def own_group() -> None:  # a terminal's foreground job: SIGINT at its default
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
-    os.setsid()
 
 
 def test_an_interrupt_keeps_the_table_of_the_finished_episodes(monkeypatch):
@@ -71,7 +67,7 @@ def test_ctrl_c_writes_the_policy_learned_so_far(tmp_path):
         [str(SCRIPT), "train", "--motion", "factored", "--episodes", "100000", "--seed", "2",
          *TINY, "--out", str(out)], preexec_fn=own_group, stderr=subprocess.PIPE,
         cwd=ROOT)
-    try:
+    with killed_at_the_end(process):
         seen = b""  # the bar at 0 (no newline after it): the training has begun
         while b"0/100000" not in seen and process.poll() is None:
             seen += process.stderr.read(1)
@@ -79,11 +75,6 @@ def test_ctrl_c_writes_the_policy_learned_so_far(tmp_path):
         os.killpg(process.pid, signal.SIGINT)
         status = process.wait(timeout=60)
         err = (seen + process.stderr.read()).decode()
-    finally:
-        try:
-            os.killpg(process.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
     assert status == 130, err
     assert "Traceback" not in err
     last = err.strip().splitlines()[-1]
