@@ -79,7 +79,7 @@ def _machine_idle() -> tuple[int, int]:
 
 
 def measure(robots: int, variant: str, settle: float, window: float, folder: Path) -> dict:
-    from pursuit_bringup.launch_pursuit import PROFILE_VARIABLES, discovery_environment
+    from pursuit_bringup.launch_environment import PROFILE_VARIABLES, discovery_environment
 
     changes, _ = discovery_environment(ROOT, robots + 1)  # the robots and the coordinator
     base = Path(changes.get(PROFILE_VARIABLES[0], CONFIG / "fastdds.xml"))

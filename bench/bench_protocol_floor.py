@@ -283,7 +283,7 @@ def main() -> int:
         return 0
     from domain_coordinator import domain_id
 
-    from pursuit_bringup.launch_pursuit import discovery_environment
+    from pursuit_bringup.launch_environment import discovery_environment
 
     rows = []
     with domain_id() as did:

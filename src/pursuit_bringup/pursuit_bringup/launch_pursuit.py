@@ -26,7 +26,6 @@ import signal
 import sys
 import threading
 import time
-from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 from typing import NoReturn
@@ -36,12 +35,15 @@ from pursuit_sim.ros_interface import TEARDOWN_SECONDS
 
 from . import checkout_root
 from .cli_types import int_at_least, positive_number
-from .dds_profiles import (
-    PROFILE_VARIABLES,
-    discovery_range,
-    middleware_record,
-    profile_changes,
-    users_own_profile,
+from .launch_environment import (
+    DISCOVERY_KEYS,
+    LOCALHOST_REACH,
+    MIDDLEWARE_FILE,
+    START_PACE,
+    discovery_environment,
+    process_environment,
+    set_environ,
+    write_middleware,
 )
 from .launch_processes import ProcessGroup
 from .options import parse_run_args
@@ -54,7 +56,7 @@ from .params_file import (
 )
 from .ros_progress import ProgressLine
 from .run_config import RunConfig
-from .run_report import EXIT_STATUSES, STATUS_INTERRUPTED, finish
+from .run_report import EXIT_STATUSES, STATUS_INTERRUPTED, Ended, finish
 
 PREFIX = "/pursuit"
 
@@ -138,78 +140,6 @@ def _commands(root: Path, config: RunConfig, folder: Path, params: Path,
     return out
 
 
-LOCALHOST_REACH = 32  # participants rmw_fastrtps's LOCALHOST discovery range reaches
-# Seconds between two process starts in graphs past LOCALHOST_REACH: 60 Python processes
-# started at once on 2 cores starved Fast DDS's own threads (writers' liveliness lost and
-# back, a robot still not discovered after 155 s); one import at a time keeps them fed.
-START_PACE = 0.5
-
-
-def discovery_environment(root: Path, participants: int) -> tuple[dict[str, str], str]:
-    """Environment changes for a graph of ``participants`` on this host, and a note.
-
-    With ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, rmw_fastrtps announces a participant
-    only to the first 32 participant indices of the host, so past 32 processes some never
-    discover each other (``config/fastdds_localhost_many.xml`` says what that did). Such
-    a graph gets that profile instead: the same localhost-only discovery, 120 indices.
-    A profile file of the user's own (``dds_profiles``: anything but the stack's two), or
-    transports of their choosing (FASTDDS_BUILTIN_TRANSPORTS), is left alone, with a
-    warning."""
-    config = root / "src" / "pursuit_bringup" / "config"
-    if participants <= LOCALHOST_REACH or discovery_range(os.environ) != "LOCALHOST" \
-            or os.environ.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp") != "rmw_fastrtps_cpp":
-        return {}, ""
-    own = users_own_profile(os.environ)
-    if own is None and os.environ.get("FASTDDS_BUILTIN_TRANSPORTS"):
-        own = f"FASTDDS_BUILTIN_TRANSPORTS={os.environ['FASTDDS_BUILTIN_TRANSPORTS']}"
-    if own is not None:  # the profile would replace the user's transports
-        return {}, (f"warning: {participants} participants on LOCALHOST discovery, which "
-                    f"reaches {LOCALHOST_REACH}, and a Fast DDS setting of your own "
-                    f"({own}): some processes may never discover each other")
-    profile = str(config / "fastdds_localhost_many.xml")
-    return ({"ROS_AUTOMATIC_DISCOVERY_RANGE": "SYSTEM_DEFAULT",
-             **{variable: profile for variable in PROFILE_VARIABLES}},
-            f"{participants} participants: localhost discovery past {LOCALHOST_REACH} "
-            f"through {profile}")
-
-
-DISCOVERY_KEYS = ("ROS_AUTOMATIC_DISCOVERY_RANGE", *PROFILE_VARIABLES)
-
-
-def _environment(root: Path, changes: dict[str, str] | None = None) -> dict[str, str]:
-    """The processes' environment: ``changes`` (``discovery_environment``'s) over this
-    one, LOCALHOST unless a range is set, and the stack's Fast DDS profile for it
-    (``dds_profiles``, as the scripts choose it)."""
-    env = {**os.environ, **(changes or {})}
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = discovery_range(env)
-    env.update(profile_changes(root / "src" / "pursuit_bringup" / "config", env))
-    env["PYTHONUNBUFFERED"] = "1"
-    return env
-
-
-def _set_environ(values: dict[str, str]):
-    """Set ``values`` in os.environ; returns what puts the old values back."""
-    old = {k: os.environ.get(k) for k in values}
-    os.environ.update(values)
-
-    def restore() -> None:
-        for key, value in old.items():
-            if value is None:
-                os.environ.pop(key, None)
-            else:
-                os.environ[key] = value
-    return restore
-
-
-MIDDLEWARE_FILE = "middleware.json"
-
-
-def _write_middleware(folder: Path, env: dict[str, str]) -> None:
-    """What DDS the run's processes were given (a run across hosts that does not meet
-    is read from here first); null where a variable is unset."""
-    (folder / MIDDLEWARE_FILE).write_text(json.dumps(middleware_record(env), indent=2) + "\n")
-
-
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
@@ -232,32 +162,6 @@ class Signals:
         return self.received[0]
 
 
-@dataclass
-class Ended:
-    """A process of the run that ended before the world did."""
-
-    name: str
-    status: int  # Popen's returncode: negative for a signal
-    tick: int | None  # the latest tick the progress line had seen; None before tick 0
-
-    def how(self) -> str:
-        if self.status < 0:
-            return f"died (signal {-self.status})"
-        return f"exited with status {self.status}"
-
-    def when(self) -> str:
-        return "before tick 0" if self.tick is None else f"at about tick {self.tick}"
-
-    def cost(self) -> str:
-        if self.name == "coordinator":
-            return "the run goes on with the last teams"
-        if self.name == "recorder":
-            return "the run goes on without a recording (the bag will be incomplete)"
-        if self.name.startswith("predators_"):
-            return "the run goes on without its robots"
-        return "the run goes on without it"
-
-
 def run(argv: list[str] | None = None) -> int:
     args, config = parse_run_args("run_pursuit", argv, _extra_options)
     root = checkout_root()
@@ -275,11 +179,11 @@ def run(argv: list[str] | None = None) -> int:
     timeout = args.timeout or timeouts["startup"] + 0.2 * config.world.max_ticks
     participants = processes + 1  # and the progress line's own node
     changes, note = discovery_environment(root, participants)
-    env = _environment(root, changes)
+    env = process_environment(root, changes)
     # The progress line's own node, in this process, joins the graph as the others do
     # (until run() returns: a caller in the same process gets its environment back).
-    restore = _set_environ({k: env[k] for k in DISCOVERY_KEYS if k in env})
-    _write_middleware(folder, env)
+    restore = set_environ({k: env[k] for k in DISCOVERY_KEYS if k in env})
+    write_middleware(folder, env)
     group = ProcessGroup(folder / "logs", env)
     # Noted, never raised, until run() returns: a second Ctrl-C cannot cut the shutdown
     # or the writing of the outputs short (it stops a graceful end at once, below).

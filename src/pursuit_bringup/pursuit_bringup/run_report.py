@@ -9,13 +9,10 @@ from __future__ import annotations
 import json
 import sys
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from .run_config import RunConfig
-
-if TYPE_CHECKING:  # the launcher imports this module
-    from .launch_pursuit import Ended
 
 EXIT_STATUSES = """exit status:
   0    the episode ran to its end; summary.json, episode.png and bag/ written
@@ -29,6 +26,32 @@ EXIT_STATUSES = """exit status:
        summary.json of the ticks played ("interrupted": true) if it had begun"""
 STATUS_ENDED_EARLY = 3
 STATUS_INTERRUPTED = 130
+
+
+@dataclass
+class Ended:
+    """A process of the run that ended before the world did."""
+
+    name: str
+    status: int  # Popen's returncode: negative for a signal
+    tick: int | None  # the latest tick the progress line had seen; None before tick 0
+
+    def how(self) -> str:
+        if self.status < 0:
+            return f"died (signal {-self.status})"
+        return f"exited with status {self.status}"
+
+    def when(self) -> str:
+        return "before tick 0" if self.tick is None else f"at about tick {self.tick}"
+
+    def cost(self) -> str:
+        if self.name == "coordinator":
+            return "the run goes on with the last teams"
+        if self.name == "recorder":
+            return "the run goes on without a recording (the bag will be incomplete)"
+        if self.name.startswith("predators_"):
+            return "the run goes on without its robots"
+        return "the run goes on without it"
 
 
 def read_summary(path: Path) -> dict | None:

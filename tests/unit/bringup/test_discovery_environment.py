@@ -9,11 +9,11 @@ from pathlib import Path
 import pytest
 
 from pursuit_bringup.dds_profiles import PROFILE_VARIABLES
-from pursuit_bringup.launch_pursuit import (
+from pursuit_bringup.launch_environment import (
     LOCALHOST_REACH,
-    _environment,
-    _set_environ,
     discovery_environment,
+    process_environment,
+    set_environ,
 )
 
 pytestmark = pytest.mark.unit
@@ -87,7 +87,7 @@ def test_builtin_transports_of_the_users_own_are_left_alone_with_a_warning(local
 def test_the_processes_environment_takes_the_ranges_profile(localhost, given, range_,
                                                            profile):
     localhost.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", given)
-    env = _environment(ROOT)
+    env = process_environment(ROOT)
     assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == range_
     assert env["FASTRTPS_DEFAULT_PROFILES_FILE"] == str(CONFIG / profile)
     assert env["FASTDDS_DEFAULT_PROFILES_FILE"] == str(CONFIG / profile)
@@ -95,7 +95,7 @@ def test_the_processes_environment_takes_the_ranges_profile(localhost, given, ra
 
 def test_the_processes_environment_keeps_the_large_graph_switch(localhost):
     changes, _ = discovery_environment(ROOT, 63)
-    env = _environment(ROOT, changes)
+    env = process_environment(ROOT, changes)
     assert {k: env[k] for k in changes} == changes
 
 
@@ -104,14 +104,14 @@ def test_a_users_profile_in_one_variable_reaches_both(localhost, tmp_path):
     no profile at all."""
     localhost.delenv("FASTRTPS_DEFAULT_PROFILES_FILE")
     localhost.setenv("FASTDDS_DEFAULT_PROFILES_FILE", str(tmp_path / "mine.xml"))
-    env = _environment(ROOT)
+    env = process_environment(ROOT)
     assert env["FASTRTPS_DEFAULT_PROFILES_FILE"] == str(tmp_path / "mine.xml")
 
 
 def test_set_environ_puts_the_old_values_back(monkeypatch):
     monkeypatch.setenv("PURSUIT_TEST_KEPT", "before")
     monkeypatch.delenv("PURSUIT_TEST_NEW", raising=False)
-    restore = _set_environ({"PURSUIT_TEST_KEPT": "during", "PURSUIT_TEST_NEW": "x"})
+    restore = set_environ({"PURSUIT_TEST_KEPT": "during", "PURSUIT_TEST_NEW": "x"})
     assert os.environ["PURSUIT_TEST_KEPT"] == "during" and os.environ["PURSUIT_TEST_NEW"] == "x"
     restore()
     assert os.environ["PURSUIT_TEST_KEPT"] == "before" and "PURSUIT_TEST_NEW" not in os.environ
