@@ -35,4 +35,4 @@ PY
     exit 1
   fi
 fi
-exec python3 -m pursuit_bringup.replay "$@"
+exec python3 -m pursuit_bringup.script_entry replay "$@"

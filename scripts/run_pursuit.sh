@@ -7,4 +7,4 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # shellcheck source=lib/load_env.sh
 . "$root/scripts/lib/load_env.sh"
 pursuit_load_env "$root" run_pursuit.sh
-exec python3 -m pursuit_bringup.launch_pursuit "$@"
+exec python3 -m pursuit_bringup.script_entry run_pursuit "$@"

@@ -26,6 +26,7 @@ import signal
 import sys
 import threading
 import time
+from collections.abc import Callable
 from datetime import datetime
 from pathlib import Path
 from typing import NoReturn
@@ -162,7 +163,32 @@ class Signals:
         return self.received[0]
 
 
-def run(argv: list[str] | None = None) -> int:
+def run(argv: list[str] | None = None, noted: Callable[[], str | None] | None = None) -> int:
+    """One pursuit over ROS (``run_pursuit.sh``); the exit status. SIGINT and SIGTERM are
+    noted from the first statement on, never raised, until it returns: a second Ctrl-C
+    cannot cut the shutdown or the writing of the outputs short (it stops a graceful end
+    at once, below). ``noted()``: a signal that came before, during the imports
+    (``script_entry``)."""
+    signals = Signals()
+    previous = {s: signal.signal(s, signals) for s in STOP_SIGNALS}
+    early = noted() if noted is not None else None
+    try:
+        if early:
+            print(f"run_pursuit: interrupted ({early}) while starting; nothing written",
+                  file=sys.stderr)
+            return STATUS_INTERRUPTED
+        return _run(argv, signals)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+def guarded_main(argv: list[str], noted: Callable[[], str | None]) -> int:
+    """``script_entry``'s way in."""
+    return run(argv, noted)
+
+
+def _run(argv: list[str] | None, signals: Signals) -> int:
     args, config = parse_run_args("run_pursuit", argv, _extra_options)
     root = checkout_root()
     folder = _run_folder(root, args.out)
@@ -185,52 +211,44 @@ def run(argv: list[str] | None = None) -> int:
     restore = set_environ({k: env[k] for k in DISCOVERY_KEYS if k in env})
     write_middleware(folder, env)
     group = ProcessGroup(folder / "logs", env)
-    # Noted, never raised, until run() returns: a second Ctrl-C cannot cut the shutdown
-    # or the writing of the outputs short (it stops a graceful end at once, below).
-    signals = Signals()
-    previous = {s: signal.signal(s, signals) for s in STOP_SIGNALS}
+    progress = ProgressLine(config, sys.stdout, view=args.view)
+    status, beside, ended = None, False, []  # status: None until the world is watched
     try:
-        progress = ProgressLine(config, sys.stdout, view=args.view)
-        status, beside, ended = None, False, []  # status: None until the world is watched
-        try:
-            beside = progress.another_world()
-            if not beside and not signals:
-                _announce(config, folder, note)
-                pace = START_PACE if participants > LOCALHOST_REACH else 0.0
-                for name, command in commands:
-                    if signals:
-                        break
-                    group.start(name, command)
-                    time.sleep(pace)
-                if not signals:
-                    status = _watch(group, progress, timeout, signals, ended, summary_path)
-            # A signal after the world ended the episode changes nothing: the outputs follow.
-            interrupted = signals.first if signals and status in (None, STATUS_INTERRUPTED) \
-                else None
-            if status is None:
-                status = 1  # not watched: another world, or an interrupt (below)
-            if interrupted:
-                status = STATUS_INTERRUPTED
-                progress.say(f"run_pursuit: interrupted ({interrupted}); ending the episode "
-                             f"at this tick, then stopping every process")
-                world_wait = timeouts.get("action", NESTED_TIMEOUTS["action"]) + WORLD_END_GRACE
-                _end_episode(group, signals, summary_path, world_wait)
-        finally:
-            closed = _stop_everything(group, progress)
-            restore()
-        if beside:
-            status = _refuse_beside_another(folder, ours=args.out is None)
-        elif interrupted and not group.members:
-            print(f"run_pursuit: interrupted ({interrupted}) before any process started; "
-                  f"nothing but the parameters in {folder}", file=sys.stderr)
-        else:
-            status = finish(folder, status, summary_path, record=record, config=config,
-                             ended=ended, interrupted=interrupted)
-            if args.out is None:  # runs/latest follows the default run folders only
-                _link_latest(folder)
+        beside = progress.another_world()
+        if not beside and not signals:
+            _announce(config, folder, note)
+            pace = START_PACE if participants > LOCALHOST_REACH else 0.0
+            for name, command in commands:
+                if signals:
+                    break
+                group.start(name, command)
+                time.sleep(pace)
+            if not signals:
+                status = _watch(group, progress, timeout, signals, ended, summary_path)
+        # A signal after the world ended the episode changes nothing: the outputs follow.
+        interrupted = signals.first if signals and status in (None, STATUS_INTERRUPTED) \
+            else None
+        if status is None:
+            status = 1  # not watched: another world, or an interrupt (below)
+        if interrupted:
+            status = STATUS_INTERRUPTED
+            progress.say(f"run_pursuit: interrupted ({interrupted}); ending the episode "
+                         f"at this tick, then stopping every process")
+            world_wait = timeouts.get("action", NESTED_TIMEOUTS["action"]) + WORLD_END_GRACE
+            _end_episode(group, signals, summary_path, world_wait)
     finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+        closed = _stop_everything(group, progress)
+        restore()
+    if beside:
+        status = _refuse_beside_another(folder, ours=args.out is None)
+    elif interrupted and not group.members:
+        print(f"run_pursuit: interrupted ({interrupted}) before any process started; "
+              f"nothing but the parameters in {folder}", file=sys.stderr)
+    else:
+        status = finish(folder, status, summary_path, record=record, config=config,
+                         ended=ended, interrupted=interrupted)
+        if args.out is None:  # runs/latest follows the default run folders only
+            _link_latest(folder)
     if not closed:  # leaving now: a deadlocked DDS participant could also hang the exit
         sys.stdout.flush()
         sys.stderr.flush()

@@ -20,6 +20,9 @@ metadata.yaml), but the mcap library's stream reader reads it to the last flush.
 
 from __future__ import annotations
 
+from pursuit_sim import ros_signals  # first: notes a signal during the imports
+
+# isort: split
 import importlib
 import re
 import signal
@@ -318,7 +321,8 @@ def spin(node: Recorder, stop: list[str]) -> None:
 
 def main(args: Sequence[str] | None = None) -> int:
     """Run the recorder (after ros2/demos demo_nodes_py: init, spin, always shut down)."""
-    stop: list[str] = []
+    # A signal during the imports (noted by ros_signals) stops it as one now would.
+    stop: list[str] = [ros_signals.first()] if ros_signals.first() else []
     previous = _install_signal_handlers(stop)
     context = Context()
     node, status = None, 1  # an unexpected error: its traceback follows the teardown

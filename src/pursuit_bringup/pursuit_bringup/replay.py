@@ -14,15 +14,19 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
+
+from pursuit_sim.atomic_file import replace_atomic
 
 from .bag_io import DEFAULT_PREFIX, BagError
 from .cli_types import int_at_least, positive_number
 from .episode import EpisodeLog
 
+INTERRUPTED = 130  # the exit status of a Ctrl-C (128 + SIGINT), as the other scripts
 LOG_NAME = "episode.json"
 LOG_KEYS = ("width", "height", "blocked", "evader_types", "predator_cells", "evader_cells",
             "teams", "captures")
@@ -109,7 +113,10 @@ def _load(args: argparse.Namespace) -> tuple[EpisodeLog, dict[str, Any] | None]:
 
 
 # -- output --------------------------------------------------------------------------------
-def _write(args: argparse.Namespace, log: EpisodeLog, summary: dict[str, Any] | None) -> None:
+def _write(args: argparse.Namespace, log: EpisodeLog, summary: dict[str, Any] | None,
+           written: list[str]) -> None:
+    """The outputs asked for, each whole or not at all (``replace_atomic``); ``written``
+    gets each one's path once it is in place."""
     if args.gif:
         from tqdm import tqdm
 
@@ -119,17 +126,37 @@ def _write(args: argparse.Namespace, log: EpisodeLog, summary: dict[str, Any] | 
         # On a terminal the bar redraws in place; into a log file, a line every 30 s.
         with tqdm(total=total, desc="replay: gif", unit="frame", file=sys.stderr,
                   mininterval=0.1 if sys.stderr.isatty() else 30, leave=False) as bar:
-            frames = animate_episode(log, args.gif, stride=args.stride, fps=args.fps,
-                                     progress=bar.update)
+            frames = replace_atomic(args.gif, lambda path: animate_episode(
+                log, path, stride=args.stride, fps=args.fps, progress=bar.update))
         print(f"replay: {args.gif}: {frames} frames", file=sys.stderr)
+        written.append(args.gif)
     if args.png:
         from .episode_plot import plot_episode
         from .figures import title_of
 
-        plot_episode(log, args.png, title_of(summary) if summary else None)
+        replace_atomic(args.png, lambda path: plot_episode(
+            log, path, title_of(summary) if summary else None))
         print(f"replay: {args.png}", file=sys.stderr)
+        written.append(args.png)
     if args.summary:
         print(json.dumps(summary, indent=2))
+
+
+def guarded_main(argv: Sequence[str], noted: Callable[[], str | None]) -> int:
+    """``script_entry``'s way in: from here on SIGINT and SIGTERM raise KeyboardInterrupt
+    (``main`` turns it into one line); one ``noted()`` during the imports stops the
+    replay before any work."""
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, _interrupt)
+    if noted():
+        print(f"replay.sh: interrupted ({noted()}) while starting; nothing written",
+              file=sys.stderr)
+        return INTERRUPTED
+    return main(argv)
+
+
+def _interrupt(_signum, _frame) -> None:
+    raise KeyboardInterrupt
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -142,9 +169,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     if refused:
         print(f"replay.sh: {refused}", file=sys.stderr)
         return 2
+    written: list[str] = []
     try:
         log, summary = _load(args)
-        _write(args, log, summary)
+        _write(args, log, summary, written)
+    except KeyboardInterrupt:
+        kept = f"{', '.join(written)} written; " if written else ""
+        print(f"replay.sh: interrupted; {kept}nothing half-written", file=sys.stderr)
+        return INTERRUPTED
     except (ReplayError, BagError, ValueError, OSError) as error:
         print(f"replay.sh: {' '.join(str(error).split())}", file=sys.stderr)
         return 1

@@ -15,16 +15,15 @@ and their curve, are written as at the end, the policy's ``training`` record say
 from __future__ import annotations
 
 import contextlib
-import os
 import signal
 import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from dataclasses import fields
 from pathlib import Path
 
 from pursuit_predator.qlearning.config import LEARNERS, Schedule
-from pursuit_sim.atomic_file import unwritable
+from pursuit_sim.atomic_file import replace_atomic, unwritable
 
 from .csv_rows import write_rows_csv
 from .learning_curve import plot_curve
@@ -75,23 +74,6 @@ def _refusals(out: Path) -> list[str]:
     return lines
 
 
-def _replaced(path: Path, write: Callable[[Path], object]) -> None:
-    """``write`` a temporary file beside ``path`` (same suffix: savefig reads the format
-    from it), fsync it and rename it over ``path``; a failure leaves no temporary file."""
-    partial = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
-    try:
-        write(partial)
-        fd = os.open(partial, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-        os.replace(partial, path)
-    except BaseException:
-        partial.unlink(missing_ok=True)
-        raise
-
-
 class _Stop:
     """The SIGINT and SIGTERM handler of a training: while episodes run it raises
     KeyboardInterrupt (``train`` keeps the finished episodes); from the end of the last
@@ -124,8 +106,8 @@ def _save(run: TrainingRun, out: Path, title: str) -> str:
     csv_path, png_path = _stems(out)
     with _STOP.held():
         digest = run.policy.save(out)
-        _replaced(csv_path, lambda path: write_rows_csv(run.curve, path, CURVE_COLUMNS))
-        _replaced(png_path, lambda path: plot_curve(run.curve, path, title))
+        replace_atomic(csv_path, lambda path: write_rows_csv(run.curve, path, CURVE_COLUMNS))
+        replace_atomic(png_path, lambda path: plot_curve(run.curve, path, title))
     return digest
 
 

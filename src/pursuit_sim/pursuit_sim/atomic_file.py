@@ -4,7 +4,11 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
+from typing import TypeVar
+
+T = TypeVar("T")
 
 
 def _umask() -> int:
@@ -36,6 +40,27 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
             pass
         raise
     return path
+
+
+def replace_atomic(path: str | os.PathLike, write: Callable[[Path], T]) -> T:
+    """``write(temporary)`` a file beside ``path`` (with the same suffix: savefig and
+    Pillow read the format from it), fsync it and rename it over ``path``; what ``write``
+    returned. A failure or an interrupt leaves neither a temporary nor a half-written
+    file."""
+    path = Path(path)
+    partial = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    try:
+        result = write(partial)
+        fd = os.open(partial, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        os.replace(partial, path)
+    except BaseException:
+        partial.unlink(missing_ok=True)
+        raise
+    return result
 
 
 def unwritable(folder: str | os.PathLike) -> str | None:

@@ -49,6 +49,7 @@ def clear() -> None:
     _received.clear()
 
 
-NODE_EXECUTABLES = ("world_node", "coordinator_node", "predator_node", "predator_group_node")
+NODE_EXECUTABLES = ("world_node", "coordinator_node", "predator_node", "predator_group_node",
+                    "recorder_node")
 if os.path.basename(sys.argv[0] if sys.argv else "") in NODE_EXECUTABLES:
     catch()

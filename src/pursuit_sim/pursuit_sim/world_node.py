@@ -17,6 +17,9 @@ exits without a summary. A second signal stops it at once (the open tick can wai
 
 from __future__ import annotations
 
+from . import ros_signals  # noqa: F401 - first: notes a signal during the imports
+
+# isort: split
 import json
 import signal
 import sys

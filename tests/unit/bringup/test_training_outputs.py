@@ -150,12 +150,12 @@ def test_a_signal_after_the_last_episode_still_writes_the_whole_training(monkeyp
 
     monkeypatch.setattr(train_cli, "train", train_then_sigint)
     if when == "while saving":
-        real_save = train_cli._replaced
+        real_save = train_cli.replace_atomic
 
         def replaced_then_sigint(path, write):
             os.kill(os.getpid(), signal.SIGINT)
             return real_save(path, write)
-        monkeypatch.setattr(train_cli, "_replaced", replaced_then_sigint)
+        monkeypatch.setattr(train_cli, "replace_atomic", replaced_then_sigint)
     out = tmp_path / "p.json.gz"
     status = train_cli.main(["--motion", "factored", "--episodes", "2", *TINY, "--out",
                              str(out)])
