@@ -14,7 +14,7 @@ from dataclasses import asdict, replace
 from pathlib import Path
 
 import pytest
-from graph_helpers import _params
+from graph_helpers import _params, world_parameters
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from ros_helpers import spin_until
@@ -144,6 +144,103 @@ def test_a_foreign_run_config_is_dropped_not_trusted(ros_context, executor):
     finally:
         fake.destroy_node()
         lone.destroy_node()
+
+
+# -- the launcher's whole run configuration: the robots' and coordinator's own sections ----
+# A non-default setting in every section, so that a node's defaults disagree with it.
+LAUNCHED = replace(CONFIG, predator=replace(CONFIG.predator, fallback=False),
+                   coordinator=replace(CONFIG.coordinator, team_timeout=40))
+
+
+def launched_world(context) -> WorldNode:
+    """The world as run_pursuit.sh starts it: with the whole run_config."""
+    return WorldNode(context=context, namespace="/pursuit",
+                     parameter_overrides=world_parameters(LAUNCHED))
+
+
+def bare_robot(context, predator_id: int, **given) -> PredatorNode:
+    """A robot started by hand with its id only (say, to replace one that died)."""
+    return PredatorNode(context=context, namespace=f"/pursuit/predator_{predator_id}",
+                        parameter_overrides=[Parameter("id", value=predator_id),
+                                             *(Parameter(k, value=v) for k, v in given.items())])
+
+
+def test_nodes_started_with_their_id_only_run_the_launchers_episode(ros_context, executor):
+    """A robot's own motion default is greedy and its fallback on, the coordinator's team
+    timeout 300: started by hand into a launcher's run they used to run those, while the
+    summary's config said joint, no fallback, 40."""
+    world = launched_world(ros_context)
+    coordinator = CoordinatorNode(context=ros_context, namespace="/pursuit")
+    robots = [bare_robot(ros_context, i) for i in range(2)]
+    nodes = [world, coordinator, *robots]
+    for node in nodes:
+        executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: world.finished or stopping(*nodes), 90.0)
+        assert coordinator.params == LAUNCHED.coordinator
+        assert sorted(coordinator.taken_from_world) == ["n_predators", "seed", "team_timeout"]
+        for r in robots:
+            assert (r.motion, r.params, r.policy is not None) == ("joint", LAUNCHED.predator,
+                                                                  True)
+            assert sorted(r.taken_from_world) == ["fallback", "motion", "n_predators"]
+        assert comparable(world.summary()) == comparable(run_headless(LAUNCHED))
+    finally:
+        for node in nodes:
+            node.destroy_node()
+
+
+@pytest.mark.parametrize("given, words", [
+    ({"motion": "greedy"}, "parameter motion is greedy but the world's is joint"),
+    ({"fallback": True}, "parameter fallback is true but the world's is false"),
+    ({"policy_file": "/nowhere/p.json.gz"},
+     "parameter policy_file is /nowhere/p.json.gz but the world's is "),
+])
+def test_a_robot_given_another_motion_or_algorithm_refuses(ros_context, executor, given,
+                                                           words):
+    world, bad = launched_world(ros_context), bare_robot(ros_context, 0, **given)
+    for node in (world, bad):
+        executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: bad.refusal is not None, 30.0)
+        assert str(bad.refusal).startswith(words), bad.refusal
+        assert bad.action_pub is None
+    finally:
+        world.destroy_node()
+        bad.destroy_node()
+
+
+def test_a_coordinator_given_another_strategy_setting_refuses(ros_context, executor):
+    world = launched_world(ros_context)
+    bad = CoordinatorNode(context=ros_context, namespace="/pursuit",
+                          parameter_overrides=[Parameter("team_timeout", value=300)])
+    for node in (world, bad):
+        executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: bad.refusal is not None, 30.0)
+        assert str(bad.refusal).startswith("parameter team_timeout is 300 but the world's "
+                                           "is 40"), bad.refusal
+        assert bad.teams_pub is None
+    finally:
+        world.destroy_node()
+        bad.destroy_node()
+
+
+def test_a_run_config_policy_this_robot_cannot_load_refuses(ros_context, executor, tmp_path):
+    """The world's policy_file is a path on the launcher's host."""
+    missing = replace(LAUNCHED, policy_file=str(tmp_path / "elsewhere.json.gz"))
+    world = WorldNode(context=ros_context, namespace="/pursuit",
+                      parameter_overrides=world_parameters(missing))
+    bad = bare_robot(ros_context, 0)
+    for node in (world, bad):
+        executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: bad.refusal is not None, 30.0)
+        assert str(bad.refusal).startswith("parameter policy_file: "), bad.refusal
+        assert "elsewhere.json.gz" in str(bad.refusal)
+        assert bad.action_pub is None
+    finally:
+        world.destroy_node()
+        bad.destroy_node()
 
 
 # -- as processes: one line, a non-zero status -------------------------------------------

@@ -13,6 +13,7 @@ import pursuit_sim.ros_signals  # noqa: F401 - first: notes a signal during the 
 
 # isort: split
 import sys
+from dataclasses import asdict, fields, replace
 
 from pursuit_msgs.msg import (
     AttributeArray,
@@ -41,6 +42,7 @@ from pursuit_sim.ros_interface import (
 )
 from pursuit_sim.ros_parameters import (
     ParameterError,
+    built,
     declare_dataclass,
     declare_value,
     given_parameters,
@@ -128,15 +130,25 @@ class CoordinatorNode(Node):
     def _on_run_config(self, message: String) -> None:
         """The world's configuration (latched): a MUST_AGREE value this node was given
         must equal the world's, else it refuses in one line before it announces its
-        teams topic; a value left unset is taken from the world."""
-        own = {"seed": self.seed, "n_predators": self.expected_predators}
+        teams topic; a value left unset is taken from the world. The strategy's
+        parameters (``CoordinatorParams``) agree the same way when the run's
+        configuration has them (the launcher's whole one)."""
+        own = {**asdict(self.params), "seed": self.seed, "n_predators": self.expected_predators}
+        names = {f.name for f in fields(CoordinatorParams)}
+        agreed: list[CoordinatorParams] = []
+
+        def check(values: dict) -> None:
+            agreed.append(built(lambda: replace(
+                self.params, **{k: v for k, v in values.items() if k in names}).validate()))
+
         # Once a tick was formed (a late run_config) nothing can be taken any more.
-        settled = settle_with_world(self, message.data, own, frozen=self.tick is not None)
+        settled = settle_with_world(self, message.data, own, frozen=self.tick is not None,
+                                    check=check, sections=("coordinator",))
         if settled is None:
             return
         _, values, adopted = settled
-        if "seed" in adopted:
-            self.seed = values["seed"]
+        if set(adopted) - {"n_predators"}:
+            self.seed, self.params = values["seed"], agreed[0]
             self.coordinator = Coordinator(self.params, coordinator_rng(self.seed),
                                            self._history())
         if "n_predators" in adopted:

@@ -83,8 +83,8 @@ class PredatorNode(RobotAgreement, PredatorFaults, Node):
         p = declare_robot(self)
         self.predator_id, self.params, self.weights, self.topics = (
             p.predator_id, p.params, p.weights, p.topics)
-        self.motion, self.policy, self.learn_online = (p.motion.motion, p.motion.policy,
-                                                       p.motion.learn_online)
+        self.motion, self.policy_file = p.motion.motion, p.motion.policy_file
+        self.policy, self.learn_online = p.motion.policy, p.motion.learn_online
         self.executor_kind, self.topology = p.executor_kind, p.topology
         self.expected_predators, self.input_timeout = p.expected_predators, p.input_timeout
         self.expect_coordinator, self.exit_on_finish = p.expect_coordinator, p.exit_on_finish

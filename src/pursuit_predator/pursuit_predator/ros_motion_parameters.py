@@ -24,15 +24,20 @@ class MotionParameters:
 
 def declare_motion(node) -> MotionParameters:
     motion = declare_value(node, "motion", "greedy", "greedy | joint | factored (Q-learning)")
-    if motion not in MOTIONS:
-        raise ParameterError(f"parameter motion must be one of {', '.join(MOTIONS)}, "
-                             f"got {motion!r}")
     policy_file = declare_value(node, "policy_file", "",
                                 "Q-learning policy ('': the committed one)")
     learn_online = declare_value(node, "learn_online", False,
                                  "Q-learning goes on learning during the run")
+    return MotionParameters(motion, policy_file, learn_online,
+                            motion_policy(motion, policy_file))
+
+
+def motion_policy(motion: str, policy_file: str) -> QPolicy | None:
+    """The policy ``motion`` runs (None for greedy motion); ParameterError if unusable."""
+    if motion not in MOTIONS:
+        raise ParameterError(f"parameter motion must be one of {', '.join(MOTIONS)}, "
+                             f"got {motion!r}")
     try:
-        policy = load_motion_policy(motion, policy_file)
+        return load_motion_policy(motion, policy_file)
     except PolicyError as error:
         raise ParameterError(f"parameter policy_file: {error}") from None
-    return MotionParameters(motion, policy_file, learn_online, policy)

@@ -8,21 +8,30 @@ taken from the world; and a policy trained in another setting is named once.
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import asdict, fields, replace
 
 from std_msgs.msg import String
 
 from pursuit_sim.ros_interface import settle_with_world
-from pursuit_sim.ros_parameters import ParameterError
+from pursuit_sim.ros_parameters import ParameterError, built
+
+from .params import PredatorParams
+from .ros_motion_parameters import motion_policy
+
+MOTION_KEYS = ("motion", "policy_file", "learn_online")  # run_config's top level
 
 
 class RobotAgreement:
     """``_on_run_config`` and what it reads (the node's parameters, brain and policy)."""
 
     def _shared_values(self) -> dict:
-        p, w = self.params, self.weights
-        return {"n_predators": self.expected_predators, "topology": self.topology,
-                "radius": p.radius, "sight_through_obstacles": p.sight_through_obstacles,
+        """Every value the run's configuration may hold for a robot: the world's (always
+        published), and the robot's algorithm (``PredatorParams``) and motion (only in
+        the launcher's whole run configuration, ``run_pursuit.sh`` or ``-p run_config``)."""
+        w = self.weights
+        return {**asdict(self.params), "motion": self.motion,
+                "policy_file": self.policy_file, "learn_online": self.learn_online,
+                "n_predators": self.expected_predators, "topology": self.topology,
                 "l1": w.l1, "l2": w.l2, "l3": w.l3, "l4": w.l4}
 
     def _on_run_config(self, message: String) -> None:
@@ -31,19 +40,26 @@ class RobotAgreement:
         its action topic; a value left unset is taken from the world. The brain is
         rebuilt if the map came first and a value it was built with changed."""
         # Once the robot has sensed (a late run_config) nothing can be taken any more.
+        checked: list = []  # (params, policy) of the values agreed, by _check_values
         settled = settle_with_world(self, message.data, self._shared_values(),
                                     frozen=self.sensed_tick is not None,
-                                    check=self._check_id)
+                                    check=lambda values: checked.append(
+                                        self._check_values(values)),
+                                    sections=("predator",), top=MOTION_KEYS)
         if settled is None:
             return
         world, values, adopted = settled
+        params, policy = checked[0]
+        if set(adopted) & {"motion", "policy_file"}:
+            self.motion, self.policy_file, self.policy = (values["motion"],
+                                                          values["policy_file"], policy)
         self._warn_if_trained_elsewhere(world)
         if not adopted:
             self._announce_if_ready()
             return
         self.expected_predators, self.topology = values["n_predators"], values["topology"]
-        self.params = replace(self.params, radius=values["radius"],
-                              sight_through_obstacles=values["sight_through_obstacles"])
+        self.learn_online = values["learn_online"]
+        self.params = params
         self.weights = replace(self.weights, **{k: values[k] for k in ("l1", "l2", "l3", "l4")})
         if self.brain is not None and set(adopted) - {"n_predators"}:
             self.brain = self._build_brain(self._blocked)
@@ -54,11 +70,22 @@ class RobotAgreement:
             self._direct_sightings(True)
         self._announce_if_ready()
 
-    def _check_id(self, values: dict) -> None:
+    def _check_values(self, values: dict) -> tuple[PredatorParams, object]:
+        """The agreed values, checked before any is taken (a ParameterError refuses):
+        the id within the world's robots, the algorithm's parameters valid together, the
+        policy loadable. Returns those parameters and the policy."""
         if self.predator_id >= values["n_predators"]:
             raise ParameterError(f"parameter id must be < n_predators "
                                  f"({values['n_predators']}, the world's), got "
                                  f"{self.predator_id}")
+        names = {f.name for f in fields(PredatorParams)}
+        params = built(lambda: replace(
+            self.params, **{k: v for k, v in values.items() if k in names}).validate())
+        same_motion = (values["motion"], values["policy_file"]) == (self.motion,
+                                                                   self.policy_file)
+        policy = self.policy if same_motion else motion_policy(values["motion"],
+                                                               values["policy_file"])
+        return params, policy
 
     def _warn_if_trained_elsewhere(self, world: dict) -> None:
         """The headless runner's warning (``headless.setting_warning``), once: where the

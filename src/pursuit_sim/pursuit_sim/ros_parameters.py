@@ -101,12 +101,33 @@ def given_parameters(node) -> set[str]:
 def world_section(text: str) -> dict | None:
     """The ``world`` section of the world's ``run_config`` message (JSON), or None when
     the message is not one (it is then dropped, not trusted)."""
+    settings = run_settings(text)
+    return None if settings is None else settings[1]
+
+
+def run_settings(text: str, sections: tuple[str, ...] = (),
+                 top: tuple[str, ...] = ()) -> tuple[dict, dict] | None:
+    """(the world section, every name a node shares with the run) of the world's
+    ``run_config`` message, or None when it is not one. The names are the world
+    section's, those of ``sections`` (a node's own section, ``predator`` or
+    ``coordinator``, which only the launcher's whole run configuration has) and the
+    ``top``-level keys present (``motion``, ``policy_file``); where two sections name one
+    value (``radius``) the world's counts."""
     try:
         data = json.loads(text)
     except (TypeError, ValueError):
         return None
     world = data.get("world") if isinstance(data, dict) else None
-    return world if isinstance(world, dict) else None
+    if not isinstance(world, dict):
+        return None
+    shared: dict = {}
+    for name in sections:
+        section = data.get(name)
+        if isinstance(section, dict):
+            shared.update(section)
+    shared.update({key: data[key] for key in top if key in data})
+    shared.update(world)
+    return world, shared
 
 
 def agree(own: dict[str, Any], given: set[str], world: dict) -> tuple[dict[str, Any], list[str]]:
