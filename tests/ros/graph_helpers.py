@@ -30,7 +30,7 @@ def _params(values: dict) -> list[Parameter]:
 
 def world_parameters(config: RunConfig, **extra) -> list[Parameter]:
     world = asdict(config.world)
-    return _params({**world, "run_config": json.dumps(config.to_dict()), **extra})
+    return _params({**world, "run_config": json.dumps(config.published()), **extra})
 
 
 def coordinator_parameters(config: RunConfig, **extra) -> list[Parameter]:

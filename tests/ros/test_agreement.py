@@ -24,6 +24,8 @@ from pursuit_bringup.episode import run_headless
 from pursuit_bringup.run_config import RunConfig
 from pursuit_coordinator.coordinator_node import CoordinatorNode
 from pursuit_predator.predator_node import PredatorNode
+from pursuit_predator.qlearning.loader import default_policy_path
+from pursuit_predator.qlearning.policy import file_sha256, load_policy
 from pursuit_sim.ros_interface import MAP_QOS, stopping
 from pursuit_sim.ros_parameters import ParameterError, agree, world_section
 from pursuit_sim.summary import comparable
@@ -83,8 +85,11 @@ def test_values_left_unset_are_the_worlds_and_the_run_is_the_headless_one(ros_co
         assert [r.taken_from_world for r in robots] == [["n_predators"]] * 2
         summary, headless = world.summary(), run_headless(CONFIG)
         assert summary["seed"] == 4 and summary["missed_actions"] == 0
-        assert {k: v for k, v in comparable(summary).items() if k != "config"} == \
-            {k: v for k, v in comparable(headless).items() if k != "config"}
+        # A world started by hand knows its own section only: no motion, no policy.
+        assert summary["policy_sha256"] is None
+        unknown = ("config", "policy_sha256")
+        assert {k: v for k, v in comparable(summary).items() if k not in unknown} == \
+            {k: v for k, v in comparable(headless).items() if k not in unknown}
     finally:
         for node in nodes:
             node.destroy_node()
@@ -183,7 +188,9 @@ def test_nodes_started_with_their_id_only_run_the_launchers_episode(ros_context,
             assert (r.motion, r.params, r.policy is not None) == ("joint", LAUNCHED.predator,
                                                                   True)
             assert sorted(r.taken_from_world) == ["fallback", "motion", "n_predators"]
-        assert comparable(world.summary()) == comparable(run_headless(LAUNCHED))
+        summary = world.summary()
+        assert summary["policy_sha256"] == file_sha256(default_policy_path("joint"))
+        assert comparable(summary) == comparable(run_headless(LAUNCHED))
     finally:
         for node in nodes:
             node.destroy_node()
@@ -193,7 +200,7 @@ def test_nodes_started_with_their_id_only_run_the_launchers_episode(ros_context,
     ({"motion": "greedy"}, "parameter motion is greedy but the world's is joint"),
     ({"fallback": True}, "parameter fallback is true but the world's is false"),
     ({"policy_file": "/nowhere/p.json.gz"},
-     "parameter policy_file is /nowhere/p.json.gz but the world's is "),
+     "parameter policy_file: policy file /nowhere/p.json.gz: not found"),
 ])
 def test_a_robot_given_another_motion_or_algorithm_refuses(ros_context, executor, given,
                                                            words):
@@ -223,6 +230,46 @@ def test_a_coordinator_given_another_strategy_setting_refuses(ros_context, execu
     finally:
         world.destroy_node()
         bad.destroy_node()
+
+
+def test_a_robot_whose_policy_is_not_the_runs_refuses(ros_context, executor, tmp_path):
+    """Another version of the file on the robot's host (its committed policy, or its own
+    path to "the same" file): a run whose robots ran different tables is refused, not
+    recorded as the run's policy."""
+    other = load_policy(default_policy_path("joint"), learner="joint")
+    other.training = {**other.training, "note": "retrained elsewhere"}
+    path = tmp_path / "joint.json.gz"
+    other.save(path)
+    world = launched_world(ros_context)
+    bad = bare_robot(ros_context, 0, policy_file=str(path))
+    for node in (world, bad):
+        executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: bad.refusal is not None, 30.0)
+        assert str(bad.refusal).startswith(f"parameter policy_file: policy file {path} "
+                                           f"here (sha256 {file_sha256(path)[:16]}) is not "
+                                           "the run's policy"), bad.refusal
+        assert bad.action_pub is None
+    finally:
+        world.destroy_node()
+        bad.destroy_node()
+
+
+def test_a_robot_given_its_own_path_to_the_runs_policy_joins(ros_context, executor,
+                                                              tmp_path):
+    """Paths differ between hosts; the bytes decide."""
+    copy = tmp_path / "copy.json.gz"
+    copy.write_bytes(default_policy_path("joint").read_bytes())
+    world = launched_world(ros_context)
+    good = bare_robot(ros_context, 0, policy_file=str(copy))
+    for node in (world, good):
+        executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: good.agreed or good.refusal is not None, 30.0)
+        assert good.refusal is None and (good.motion, good.policy_file) == ("joint", str(copy))
+    finally:
+        world.destroy_node()
+        good.destroy_node()
 
 
 def test_a_run_config_policy_this_robot_cannot_load_refuses(ros_context, executor, tmp_path):

@@ -87,9 +87,9 @@ def test_run_pursuit_interrupted_while_it_imports_writes_nothing(tmp_path, sig):
 @pytest.fixture(scope="module")
 def episode_log(tmp_path_factory) -> Path:
     """A headless episode log, long enough that its GIF takes a while to draw."""
-    run = HeadlessEpisode(RunConfig().with_world(width=16, height=12, n_predators=4,
+    run = HeadlessEpisode(RunConfig().with_world(width=30, height=20, n_predators=4,
                                                  n_evaders=2, max_ticks=150, seed=3))
-    run.run()
+    assert run.run()["ticks"] > 50
     path = tmp_path_factory.mktemp("episode") / "episode.json"
     path.write_text(json.dumps(run.log.to_dict()))
     return path
@@ -131,6 +131,5 @@ def test_replay_interrupted_while_it_draws_leaves_no_half_gif(tmp_path, episode_
             process.wait()
     assert status == 130, seen
     assert "Traceback" not in seen
-    assert seen.strip().splitlines()[-1].split("\r")[-1].strip() == \
-        "replay.sh: interrupted; nothing half-written", seen
+    assert seen.strip().splitlines()[-1] == "replay.sh: interrupted; nothing half-written", seen
     assert list(tmp_path.iterdir()) == []

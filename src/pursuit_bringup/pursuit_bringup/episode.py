@@ -32,7 +32,7 @@ from pursuit_predator.qlearning.loader import build_motion, load_motion_policy
 from pursuit_predator.qlearning.motion import TeamMotion
 from pursuit_sim.events import TickResult
 from pursuit_sim.metrics import EpisodeMetrics
-from pursuit_sim.summary import episode_summary
+from pursuit_sim.summary import POLICY_DIGEST, episode_summary
 from pursuit_sim.world import World
 
 from .run_config import RunConfig
@@ -82,8 +82,12 @@ class HeadlessEpisode:
         # has 16,384 frozensets in one, which every full garbage collection walks.
         context = MapContext.build(grid, config.predator, self.world.sight)
         weights = config.world.weights
+        # The summary's policy_sha256: of the file loaded here (a trainer's motion is
+        # the trainer's, changing as it learns: none).
+        self.policy_sha256: str | None = None
         if motion is None and config.motion != "greedy":
             policy = load_motion_policy(config.motion, config.policy_file)
+            self.policy_sha256 = policy.file_sha256
             motion = build_motion(grid, policy, learning=config.learn_online, shared=True)
         if motion is not None:
             motion.attach(grid)
@@ -176,7 +180,8 @@ class HeadlessEpisode:
 
     def summary(self) -> dict[str, Any]:
         offline = [i for i, up in enumerate(self.world.online) if not up]
-        return episode_summary(self.metrics, self.config.to_dict(), runner="headless",
+        config = {**self.config.to_dict(), POLICY_DIGEST: self.policy_sha256}
+        return episode_summary(self.metrics, config, runner="headless",
                                width=self.world.grid.width, offline_predators=offline,
                                wall_seconds=self.wall_seconds)
 

@@ -72,7 +72,7 @@ def node_parameters(config: RunConfig, prefix: str = "/pursuit",
     keep the nodes' defaults."""
     timeouts = timeouts or {}
     w = config.world
-    world = {**asdict(w), "prefix": prefix, "run_config": json.dumps(config.to_dict()),
+    world = {**asdict(w), "prefix": prefix, "run_config": json.dumps(config.published()),
              "summary_path": summary_path, "robots_per_process": robots_per_process}
     if "action" in timeouts:
         world["action_timeout"] = float(timeouts["action"])

@@ -113,8 +113,14 @@ def _load(args: argparse.Namespace) -> tuple[EpisodeLog, dict[str, Any] | None]:
 
 
 # -- output --------------------------------------------------------------------------------
+class Written(list):
+    """The outputs written so far, and whether the GIF's progress bar has an open line."""
+
+    bar_open = False
+
+
 def _write(args: argparse.Namespace, log: EpisodeLog, summary: dict[str, Any] | None,
-           written: list[str]) -> None:
+           written: Written) -> None:
     """The outputs asked for, each whole or not at all (``replace_atomic``); ``written``
     gets each one's path once it is in place."""
     if args.gif:
@@ -124,11 +130,13 @@ def _write(args: argparse.Namespace, log: EpisodeLog, summary: dict[str, Any] | 
 
         total = len(frame_indices(len(log.predator_cells), args.stride))
         # On a terminal the bar redraws in place; into a log file, a line every 30 s.
+        written.bar_open = True  # from before the bar's first line to after its close
         with tqdm(total=total, desc="replay: gif", unit="frame", file=sys.stderr,
                   mininterval=0.1 if sys.stderr.isatty() else 30, leave=False) as bar:
             frames = replace_atomic(args.gif, lambda path: animate_episode(
                 log, path, stride=args.stride, fps=args.fps, progress=bar.update))
         print(f"replay: {args.gif}: {frames} frames", file=sys.stderr)
+        written.bar_open = False
         written.append(args.gif)
     if args.png:
         from .episode_plot import plot_episode
@@ -169,11 +177,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     if refused:
         print(f"replay.sh: {refused}", file=sys.stderr)
         return 2
-    written: list[str] = []
+    written = Written()
     try:
         log, summary = _load(args)
         _write(args, log, summary, written)
     except KeyboardInterrupt:
+        if written.bar_open and not sys.stderr.isatty():  # (a terminal's is cleared)
+            print(file=sys.stderr)  # the line starts after the progress bar's
         kept = f"{', '.join(written)} written; " if written else ""
         print(f"replay.sh: interrupted; {kept}nothing half-written", file=sys.stderr)
         return INTERRUPTED

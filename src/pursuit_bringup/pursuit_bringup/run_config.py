@@ -14,7 +14,10 @@ from typing import Any
 from pursuit_coordinator.params import CoordinatorParams
 from pursuit_predator.params import PredatorParams
 from pursuit_predator.qlearning.loader import MOTIONS as PREDATOR_MOTIONS
+from pursuit_predator.qlearning.loader import resolve_policy
+from pursuit_predator.qlearning.policy import file_sha256
 from pursuit_sim.config import WorldConfig
+from pursuit_sim.summary import POLICY_DIGEST
 
 MOTIONS = PREDATOR_MOTIONS
 DEFAULT_MOTION = "greedy"  # RunConfig(): the baseline the cores and tests start from
@@ -65,11 +68,23 @@ class RunConfig:
             "learn_online": self.learn_online,
         }
 
+    def published(self) -> dict[str, Any]:
+        """``to_dict`` and ``policy_sha256``, the SHA-256 of the policy file the robots must
+        run (None for greedy motion, or a file that cannot be read: the robots then
+        refuse it themselves): the ``run_config`` the world publishes, which the robots
+        check their policy against, and the summaries' record of it."""
+        path = resolve_policy(self.motion, self.policy_file)
+        try:
+            digest = None if path is None else file_sha256(path)
+        except OSError:
+            digest = None
+        return {**self.to_dict(), POLICY_DIGEST: digest}
+
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> RunConfig:
         """Inverse of ``to_dict``; unknown keys are errors, not silently ignored."""
         unknown = sorted(set(data) - {"world", "predator", "coordinator", "motion",
-                                      "policy_file", "learn_online"})
+                                      "policy_file", "learn_online", POLICY_DIGEST})
         if unknown:
             raise ValueError(f"unknown run config section(s): {', '.join(unknown)}")
         world = _build(WorldConfig, data.get("world", {}), "world")

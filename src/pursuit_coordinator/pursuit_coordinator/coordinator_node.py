@@ -137,7 +137,7 @@ class CoordinatorNode(Node):
         names = {f.name for f in fields(CoordinatorParams)}
         agreed: list[CoordinatorParams] = []
 
-        def check(values: dict) -> None:
+        def check(values: dict, _run: dict) -> None:
             agreed.append(built(lambda: replace(
                 self.params, **{k: v for k, v in values.items() if k in names}).validate()))
 

@@ -14,11 +14,13 @@ from std_msgs.msg import String
 
 from pursuit_sim.ros_interface import settle_with_world
 from pursuit_sim.ros_parameters import ParameterError, built
+from pursuit_sim.summary import POLICY_DIGEST
 
 from .params import PredatorParams
 from .ros_motion_parameters import motion_policy
 
-MOTION_KEYS = ("motion", "policy_file", "learn_online")  # run_config's top level
+# run_config's top level (RunConfig.published): what a robot takes or checks
+RUN_KEYS = ("motion", "policy_file", "learn_online", POLICY_DIGEST)
 
 
 class RobotAgreement:
@@ -29,8 +31,7 @@ class RobotAgreement:
         published), and the robot's algorithm (``PredatorParams``) and motion (only in
         the launcher's whole run configuration, ``run_pursuit.sh`` or ``-p run_config``)."""
         w = self.weights
-        return {**asdict(self.params), "motion": self.motion,
-                "policy_file": self.policy_file, "learn_online": self.learn_online,
+        return {**asdict(self.params), "motion": self.motion, "learn_online": self.learn_online,
                 "n_predators": self.expected_predators, "topology": self.topology,
                 "l1": w.l1, "l2": w.l2, "l3": w.l3, "l4": w.l4}
 
@@ -40,19 +41,22 @@ class RobotAgreement:
         its action topic; a value left unset is taken from the world. The brain is
         rebuilt if the map came first and a value it was built with changed."""
         # Once the robot has sensed (a late run_config) nothing can be taken any more.
-        checked: list = []  # (params, policy) of the values agreed, by _check_values
+        checked: list = []  # (params, policy file, policy) agreed, by _check_values
         settled = settle_with_world(self, message.data, self._shared_values(),
                                     frozen=self.sensed_tick is not None,
-                                    check=lambda values: checked.append(
-                                        self._check_values(values)),
-                                    sections=("predator",), top=MOTION_KEYS)
+                                    check=lambda values, run: checked.append(
+                                        self._check_values(values, run)),
+                                    sections=("predator",), top=RUN_KEYS)
         if settled is None:
             return
         world, values, adopted = settled
-        params, policy = checked[0]
-        if set(adopted) & {"motion", "policy_file"}:
-            self.motion, self.policy_file, self.policy = (values["motion"],
-                                                          values["policy_file"], policy)
+        params, policy_file, policy = checked[0]
+        if policy is not self.policy:
+            if policy_file != self.policy_file:
+                self.get_logger().info(f"the world's policy_file {policy_file} (left unset "
+                                       "here)")
+            self.motion, self.policy_file, self.policy = values["motion"], policy_file, policy
+            adopted = [*adopted, "policy_file"]  # the brain's motion changes
         self._warn_if_trained_elsewhere(world)
         if not adopted:
             self._announce_if_ready()
@@ -70,10 +74,15 @@ class RobotAgreement:
             self._direct_sightings(True)
         self._announce_if_ready()
 
-    def _check_values(self, values: dict) -> tuple[PredatorParams, object]:
+    def _check_values(self, values: dict, run: dict) -> tuple[PredatorParams, str, object]:
         """The agreed values, checked before any is taken (a ParameterError refuses):
         the id within the world's robots, the algorithm's parameters valid together, the
-        policy loadable. Returns those parameters and the policy."""
+        policy loadable and the run's (``policy_sha256``). Returns those parameters, the
+        policy file and the policy.
+
+        The policy file is the robot's own path when it was given one (the run's file may
+        lie elsewhere on another host), else the run's; either way its bytes must be the
+        run's, when the run names them."""
         if self.predator_id >= values["n_predators"]:
             raise ParameterError(f"parameter id must be < n_predators "
                                  f"({values['n_predators']}, the world's), got "
@@ -81,11 +90,21 @@ class RobotAgreement:
         names = {f.name for f in fields(PredatorParams)}
         params = built(lambda: replace(
             self.params, **{k: v for k, v in values.items() if k in names}).validate())
-        same_motion = (values["motion"], values["policy_file"]) == (self.motion,
-                                                                   self.policy_file)
-        policy = self.policy if same_motion else motion_policy(values["motion"],
-                                                               values["policy_file"])
-        return params, policy
+        own_path = "policy_file" in self._given or self.sensed_tick is not None
+        policy_file = self.policy_file if own_path else run.get("policy_file", "")
+        if not isinstance(policy_file, str):
+            raise ParameterError(f"the world's policy_file must be a path, got {policy_file!r}")
+        same = (values["motion"], policy_file) == (self.motion, self.policy_file)
+        policy = self.policy if same else motion_policy(values["motion"], policy_file)
+        wanted = run.get(POLICY_DIGEST)
+        mine = policy.file_sha256 if policy is not None else None
+        if wanted and mine != wanted:
+            where = f"policy file {policy_file}" if policy_file else "the committed policy"
+            raise ParameterError(
+                f"parameter policy_file: {where} here (sha256 {(mine or 'none')[:16]}) is "
+                f"not the run's policy (sha256 {wanted[:16]}): give this robot a copy of "
+                f"the run's file with -p policy_file:=PATH")
+        return params, policy_file, policy
 
     def _warn_if_trained_elsewhere(self, world: dict) -> None:
         """The headless runner's warning (``headless.setting_warning``), once: where the

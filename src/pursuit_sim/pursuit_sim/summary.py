@@ -17,6 +17,7 @@ from .atomic_file import write_text_atomic
 from .metrics import EpisodeMetrics
 
 SCHEMA = "pursuit-summary/1"
+POLICY_DIGEST = "policy_sha256"  # run_config's key beside the RunConfig sections
 
 
 def episode_summary(metrics: EpisodeMetrics, config: Mapping[str, Any], *,
@@ -27,8 +28,12 @@ def episode_summary(metrics: EpisodeMetrics, config: Mapping[str, Any], *,
                     faults: Mapping[str, int] | None = None,
                     fault_events: Iterable[Mapping[str, Any]] = (),
                     wall_seconds: float | None = None) -> dict[str, Any]:
-    """The summary dict; ``config`` is the run's full configuration (RunConfig.to_dict)."""
+    """The summary dict; ``config`` is the run's configuration as the world publishes it
+    (``RunConfig.published``: ``to_dict`` and the policy's digest, which becomes a field
+    of its own), or its world section alone for a world started by hand."""
     base = metrics.summary()
+    config = dict(config)
+    policy_sha256 = config.pop(POLICY_DIGEST, None)
     world = config.get("world", {})
     captures = [
         {
@@ -48,7 +53,8 @@ def episode_summary(metrics: EpisodeMetrics, config: Mapping[str, Any], *,
         "schema": SCHEMA,
         "runner": runner,
         "seed": world.get("seed"),
-        "config": dict(config),
+        "config": config,
+        "policy_sha256": policy_sha256,
         "ticks": base["ticks"],
         "captures": captures,
         "n_captures": base["n_captures"],

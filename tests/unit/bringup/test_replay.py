@@ -50,7 +50,7 @@ def record(run: HeadlessEpisode, path: Path, ticks: int | None = None) -> Path:
 
         put("map", "nav_msgs/msg/OccupancyGrid", b.occupancy(log), LATCHED)
         put("run_config", "std_msgs/msg/String",
-            t["std_msgs/msg/String"](data=json.dumps(CONFIG.to_dict())), LATCHED)
+            t["std_msgs/msg/String"](data=json.dumps(CONFIG.published())), LATCHED)
         for k in range(states):
             put("world_state", "pursuit_msgs/msg/WorldState", b.world_state(log, k))
             if k >= len(run.trace):

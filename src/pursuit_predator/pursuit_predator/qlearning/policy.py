@@ -45,6 +45,7 @@ class QPolicy:
     config: QConfig
     table: JointTable | FactoredTable
     training: dict[str, Any] = field(default_factory=dict)
+    file_sha256: str = ""  # of the file it was read from ('': made in memory)
 
     @classmethod
     def empty(cls, config: QConfig) -> QPolicy:
@@ -142,7 +143,8 @@ def load_policy(path: str | Path, learner: str | None = None) -> QPolicy:
         table = TABLES[config.learner].from_json(data["table"])
     except (KeyError, TypeError, ValueError, AttributeError) as error:
         raise PolicyError(f"policy file {path}: bad table ({_short(error)})") from None
-    return QPolicy(config, table, dict(data.get("training") or {}))
+    return QPolicy(config, table, dict(data.get("training") or {}),
+                   hashlib.sha256(raw).hexdigest())
 
 
 def file_sha256(path: str | Path) -> str:
