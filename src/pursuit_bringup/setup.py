@@ -25,7 +25,7 @@ setup(
         "console_scripts": [
             "headless = pursuit_bringup.headless:main",
             "recorder_node = pursuit_bringup.recorder_node:main",
-            "run_pursuit = pursuit_bringup.launch_pursuit:main",
+            "run_pursuit = pursuit_bringup.script_entry:run_pursuit",
         ],
     },
 )

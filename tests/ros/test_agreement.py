@@ -15,6 +15,8 @@ from pathlib import Path
 
 import pytest
 from graph_helpers import _params, world_parameters
+from nav_msgs.msg import OccupancyGrid
+from pursuit_msgs.msg import Observation, WorldState
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from ros_helpers import spin_until
@@ -26,7 +28,7 @@ from pursuit_coordinator.coordinator_node import CoordinatorNode
 from pursuit_predator.predator_node import PredatorNode
 from pursuit_predator.qlearning.loader import default_policy_path
 from pursuit_predator.qlearning.policy import file_sha256, load_policy
-from pursuit_sim.ros_interface import MAP_QOS, stopping
+from pursuit_sim.ros_interface import MAP_QOS, PROTOCOL_QOS, stopping
 from pursuit_sim.ros_parameters import ParameterError, agree, world_section
 from pursuit_sim.summary import comparable
 from pursuit_sim.world_node import WorldNode
@@ -193,6 +195,44 @@ def test_nodes_started_with_their_id_only_run_the_launchers_episode(ros_context,
         assert comparable(summary) == comparable(run_headless(LAUNCHED))
     finally:
         for node in nodes:
+            node.destroy_node()
+
+
+def test_a_robot_restarted_mid_run_waits_for_the_run_config_before_it_senses(ros_context,
+                                                                           executor):
+    """A restarted robot gets the recent states replayed (transient_local), maybe before
+    the latched run_config: sensing at once froze its own defaults (greedy motion), and
+    the run_config that followed was refused."""
+    world = launched_world(ros_context)
+    robots = [bare_robot(ros_context, i) for i in range(2)]
+    coordinator = CoordinatorNode(context=ros_context, namespace="/pursuit")
+    probe = Node("probe", context=ros_context)
+    seen: dict = {}
+    for topic, kind, qos in (("/pursuit/map", OccupancyGrid, MAP_QOS),
+                             ("/pursuit/world_state", WorldState, PROTOCOL_QOS),
+                             ("/pursuit/predator_1/observation", Observation, PROTOCOL_QOS),
+                             ("/pursuit/run_config", String, MAP_QOS)):
+        probe.create_subscription(kind, topic, lambda m, t=topic: seen.__setitem__(t, m), qos)
+    nodes = [world, coordinator, *robots, probe]
+    for node in nodes:
+        executor.add_node(node)
+    late = None
+    try:
+        def at_tick_3() -> bool:
+            state, obs = seen.get("/pursuit/world_state"), seen.get(
+                "/pursuit/predator_1/observation")
+            return bool(state and obs and state.tick >= 3 and obs.tick == state.tick)
+        assert spin_until(executor, at_tick_3, 60.0)
+        late = bare_robot(ros_context, 1, exit_on_finish=False)  # not spinning: fed by hand
+        late._on_map(seen["/pursuit/map"])
+        late._on_state(seen["/pursuit/world_state"])
+        late._on_observation(seen["/pursuit/predator_1/observation"])
+        assert late.sensed_tick is None  # not before the run's settings
+        late._on_run_config(seen["/pursuit/run_config"])
+        assert late.refusal is None, late.refusal
+        assert (late.motion, late.sensed_tick) == ("joint", seen["/pursuit/world_state"].tick)
+    finally:
+        for node in [*nodes, *([late] if late is not None else [])]:
             node.destroy_node()
 
 

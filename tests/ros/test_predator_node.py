@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from nav_msgs.msg import OccupancyGrid
@@ -21,6 +23,7 @@ from pursuit_msgs.msg import (
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from ros_helpers import spin_until
+from std_msgs.msg import String
 
 from pursuit_predator.predator_node import PredatorNode
 from pursuit_sim.grid import Grid
@@ -41,6 +44,10 @@ class Feeder(Node):
         self.observation = self.create_publisher(Observation, t.observation(0), PROTOCOL_QOS)
         self.sightings = self.create_publisher(SightingArray, t.sightings, PROTOCOL_QOS)
         self.teams = self.create_publisher(TeamAssignmentArray, t.teams, WATCHED_QOS)
+        # as every world does (latched): a robot senses only once it agrees with it
+        self.run_config = self.create_publisher(String, t.run_config, MAP_QOS)
+        self.run_config.publish(String(data=json.dumps({"world": {
+            "width": W, "height": H, "topology": "bounded", "n_predators": 2}})))
         self.actions: list[PredatorAction] = []
         self.attributes: list[AttributeArray] = []
         self.broadcasts: list[SightingArray] = []

@@ -174,14 +174,18 @@ def animate_episode(log: EpisodeLog, path: str | os.PathLike, stride: int = 1,
     background = canvas.copy_from_bbox(fig.bbox)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    # setup and finish by hand: ``writer.saving`` finishes in a ``finally``, so an
+    # interrupt encoded the frames drawn so far (or, before the first, raised IndexError
+    # over the KeyboardInterrupt).
     writer = PaletteWriter(fps=fps)
-    with writer.saving(fig, str(path), fig.dpi):
-        for k in frames:
-            canvas.restore_region(background)
-            scene.draw(k)
-            writer.grab_canvas(canvas)
-            if progress is not None:
-                progress(1)
+    writer.setup(fig, str(path), fig.dpi)
+    for k in frames:
+        canvas.restore_region(background)
+        scene.draw(k)
+        writer.grab_canvas(canvas)
+        if progress is not None:
+            progress(1)
+    writer.finish()
     return len(frames)
 
 

@@ -321,9 +321,10 @@ def spin(node: Recorder, stop: list[str]) -> None:
 
 def main(args: Sequence[str] | None = None) -> int:
     """Run the recorder (after ros2/demos demo_nodes_py: init, spin, always shut down)."""
-    # A signal during the imports (noted by ros_signals) stops it as one now would.
-    stop: list[str] = [ros_signals.first()] if ros_signals.first() else []
+    stop: list[str] = []
     previous = _install_signal_handlers(stop)
+    if ros_signals.first():  # one during the imports (or just now) stops it as one now would
+        stop.insert(0, ros_signals.first())
     context = Context()
     node, status = None, 1  # an unexpected error: its traceback follows the teardown
     try:

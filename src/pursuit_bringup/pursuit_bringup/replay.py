@@ -156,11 +156,15 @@ def guarded_main(argv: Sequence[str], noted: Callable[[], str | None]) -> int:
     replay before any work."""
     signal.signal(signal.SIGINT, signal.default_int_handler)
     signal.signal(signal.SIGTERM, _interrupt)
-    if noted():
-        print(f"replay.sh: interrupted ({noted()}) while starting; nothing written",
-              file=sys.stderr)
+    try:
+        if noted():
+            print(f"replay.sh: interrupted ({noted()}) while starting; nothing written",
+                  file=sys.stderr)
+            return INTERRUPTED
+        return main(argv)
+    except KeyboardInterrupt:  # before main's own handling (its options, say)
+        print("replay.sh: interrupted; nothing written", file=sys.stderr)
         return INTERRUPTED
-    return main(argv)
 
 
 def _interrupt(_signum, _frame) -> None:

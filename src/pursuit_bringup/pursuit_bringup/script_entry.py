@@ -33,5 +33,10 @@ def main(argv: list[str] | None = None) -> int:
     return module.guarded_main(argv[1:], ros_signals.first)
 
 
+def run_pursuit() -> int:
+    """The ``run_pursuit`` console script's (``ros2 run pursuit_bringup run_pursuit``)."""
+    return main(["run_pursuit", *sys.argv[1:]])
+
+
 if __name__ == "__main__":
     sys.exit(main())

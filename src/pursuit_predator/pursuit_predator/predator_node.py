@@ -111,6 +111,7 @@ class PredatorNode(RobotAgreement, PredatorFaults, Node):
         self.trained_elsewhere: list[tuple] = []  # (setting, trained, this run's) of the policy
         self._given = given_parameters(self)
         self._blocked = None  # the map, kept for a rebuild once the world's values are in
+        self.early_state: WorldState | None = None  # the latest one before the agreement
         self._make_endpoints()
         steady_timer(self, 0.05, self._on_timer)
 
@@ -199,6 +200,13 @@ class PredatorNode(RobotAgreement, PredatorFaults, Node):
         if self.brain is None:
             self._drop("early", f"world state for tick {message.tick} before the map")
             return
+        if not self.agreed:
+            # The run's settings first (``_on_run_config`` then hands this on): a robot
+            # restarted mid-run gets the recent states replayed, maybe before the latched
+            # run_config, and checking or sensing one with its own defaults (10 robots,
+            # greedy motion) refused the run it came to join.
+            self.early_state = message
+            return
         reason = state_tick(message.tick, None if self.state is None else self.state.tick)
         if reason:
             self._drop(reason, f"world state for tick {message.tick}")
@@ -214,7 +222,7 @@ class PredatorNode(RobotAgreement, PredatorFaults, Node):
     def _matches_world(self, message: WorldState) -> bool:
         """The first state must fit this robot's parameters (else a one-line parameter
         error, noted for the spin loop: ``refuse``; the world's run_config has settled
-        them before, so this catches only a world that publishes none); every later one
+        them before, so this catches only a world whose state contradicts it); every later one
         is checked against the run and dropped if it does not fit (a foreign or corrupt
         message must not stop the robot)."""
         if self.limits is not None:

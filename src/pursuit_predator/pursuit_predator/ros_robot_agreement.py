@@ -60,6 +60,7 @@ class RobotAgreement:
         self._warn_if_trained_elsewhere(world)
         if not adopted:
             self._announce_if_ready()
+            self._take_early_state()
             return
         self.expected_predators, self.topology = values["n_predators"], values["topology"]
         self.learn_online = values["learn_online"]
@@ -73,6 +74,13 @@ class RobotAgreement:
             self._direct_sub = None
             self._direct_sightings(True)
         self._announce_if_ready()
+        self._take_early_state()
+
+    def _take_early_state(self) -> None:
+        """A state that came before the agreement (a restart mid-run) waited for it."""
+        state, self.early_state = self.early_state, None
+        if state is not None:
+            self._on_state(state)
 
     def _check_values(self, values: dict, run: dict) -> tuple[PredatorParams, str, object]:
         """The agreed values, checked before any is taken (a ParameterError refuses):
