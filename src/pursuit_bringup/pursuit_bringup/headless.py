@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from pursuit_sim.atomic_file import unwritable, write_text_atomic
+from pursuit_sim.ros_signals import raise_interrupt
 from pursuit_sim.summary import write_summary
 
 from .episode import HeadlessEpisode
@@ -98,9 +99,6 @@ def write_outputs(episode: HeadlessEpisode, summary: dict, out: Path) -> None:
         raise
 
 
-def _interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
-
 
 class _Stage:
     """How far the run got, for the interrupt's line."""
@@ -125,7 +123,7 @@ class _Stage:
 
 
 def main(argv: list[str] | None = None) -> int:
-    previous = signal.signal(signal.SIGTERM, _interrupt)  # a kill stops as Ctrl-C does
+    previous = signal.signal(signal.SIGTERM, raise_interrupt)  # a kill stops as Ctrl-C does
     stage = _Stage()
     try:
         return _main(argv, stage)

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from pursuit_sim.atomic_file import replace_atomic
+from pursuit_sim.ros_signals import raise_interrupt
 
 from .bag_io import DEFAULT_PREFIX, BagError
 from .cli_types import int_at_least, positive_number
@@ -155,7 +156,7 @@ def guarded_main(argv: Sequence[str], noted: Callable[[], str | None]) -> int:
     (``main`` turns it into one line); one ``noted()`` during the imports stops the
     replay before any work."""
     signal.signal(signal.SIGINT, signal.default_int_handler)
-    signal.signal(signal.SIGTERM, _interrupt)
+    signal.signal(signal.SIGTERM, raise_interrupt)
     try:
         if noted():
             print(f"replay.sh: interrupted ({noted()}) while starting; nothing written",
@@ -166,9 +167,6 @@ def guarded_main(argv: Sequence[str], noted: Callable[[], str | None]) -> int:
         print("replay.sh: interrupted; nothing written", file=sys.stderr)
         return INTERRUPTED
 
-
-def _interrupt(_signum, _frame) -> None:
-    raise KeyboardInterrupt
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -39,6 +39,12 @@ def catch() -> None:
         signal.signal(sig, _note)
 
 
+def raise_interrupt(_signum, _frame) -> None:
+    """A SIGTERM handler for the commands that stop on KeyboardInterrupt (the headless
+    runner, the experiments, the replay): a kill stops them as Ctrl-C does."""
+    raise KeyboardInterrupt
+
+
 def first() -> str | None:
     """The name of the first signal noted since start (or ``clear``), else None."""
     return _received[0] if _received else None

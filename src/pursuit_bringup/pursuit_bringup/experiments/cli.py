@@ -27,6 +27,7 @@ from pathlib import Path
 from pursuit_predator.qlearning.loader import load_motion_policy, resolve_policy
 from pursuit_predator.qlearning.policy import PolicyError, file_sha256
 from pursuit_sim.atomic_file import unwritable
+from pursuit_sim.ros_signals import raise_interrupt
 
 from .. import checkout_root
 from ..options import OneLineParser
@@ -274,7 +275,7 @@ def main(argv: list[str] | None = None) -> int:
     if out.exists() and not out.is_dir():
         print(f"{p.prog}: --out: {out} exists and is not a directory", file=sys.stderr)
         return 2
-    previous = signal.signal(signal.SIGTERM, _interrupt)  # a kill stops as Ctrl-C does
+    previous = signal.signal(signal.SIGTERM, raise_interrupt)  # a kill stops as Ctrl-C does
     try:
         settings = settings_from(args)
         return run(command, settings, out, args.jobs, argv)
@@ -291,9 +292,6 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         signal.signal(signal.SIGTERM, previous)
 
-
-def _interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
 
 
 def _kept(out: Path) -> str:

@@ -13,17 +13,16 @@ from __future__ import annotations
 import signal
 import sys
 
+from pursuit_sim.ros_signals import raise_interrupt
+
 MODULES = {"run": "pursuit_bringup.headless", "train": "pursuit_bringup.train_cli",
            **{c: "pursuit_bringup.experiments.cli"
               for c in ("fig2", "fig3", "table3", "all", "report")}}
 
 
-def _interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
-
 
 def main(argv: list[str] | None = None) -> int:
-    signal.signal(signal.SIGTERM, _interrupt)  # a kill stops as Ctrl-C does
+    signal.signal(signal.SIGTERM, raise_interrupt)  # a kill stops as Ctrl-C does
     argv = list(sys.argv[1:] if argv is None else argv)
     command = argv[0] if argv else ""
     if command not in MODULES:
