@@ -54,6 +54,17 @@ class Ended:
         return "the run goes on without it"
 
 
+def _rejoined(summary: dict | None, name: str) -> str:
+    """", and a robot of its id rejoined at tick N" when one started by hand (say) took
+    the dead robot's place, from the world's fault events; else ""."""
+    if summary is None or not name.startswith("predator_"):
+        return ""
+    robot = int(name.removeprefix("predator_"))
+    ticks = [e["tick"] for e in summary.get("fault_events") or []
+             if e.get("event") == "rejoined" and e.get("who") == robot]
+    return f", and a robot of its id rejoined at tick {ticks[-1]}" if ticks else ""
+
+
 def read_summary(path: Path) -> dict | None:
     try:
         return json.loads(path.read_text())
@@ -185,7 +196,7 @@ def finish(folder: Path, status: int, summary_path: Path, *, record: bool,
         lines.append(_episode_words(summary))
     if ended:
         lines.append("ended before the episode: " + "; ".join(
-            f"{e.name} {e.how()} {e.when()}" for e in ended))
+            f"{e.name} {e.how()} {e.when()}{_rejoined(summary, e.name)}" for e in ended))
     written = [f"summary.json{' (interrupted: true)' if summary.get('interrupted') else ''}"
                ] if summary is not None else []
     missing = [] if summary is not None or interrupted else ["summary.json"]

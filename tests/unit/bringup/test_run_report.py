@@ -8,7 +8,7 @@ import pytest
 
 from pursuit_bringup.episode import HeadlessEpisode
 from pursuit_bringup.run_config import RunConfig
-from pursuit_bringup.run_report import STATUS_INTERRUPTED, finish
+from pursuit_bringup.run_report import STATUS_ENDED_EARLY, STATUS_INTERRUPTED, Ended, finish
 
 pytestmark = pytest.mark.unit
 
@@ -40,6 +40,23 @@ def test_a_world_stopped_by_a_signal_of_its_own_is_an_interrupted_run(tmp_path, 
         assert "exit status 130" in out.err
     else:
         assert "exit status" not in out.out + out.err
+
+
+def test_a_dead_robot_replaced_by_hand_is_said_to_have_rejoined(tmp_path, capsys):
+    """The launcher's robot process died, and one started by hand with its id took its
+    place: the final lines say both (the world's fault events have the rejoin)."""
+    summary = _summary_after(30, interrupted=False)
+    summary["fault_events"] = [{"tick": 12, "event": "offline", "who": 1, "wall": 1.0},
+                               {"tick": 17, "event": "rejoined", "who": 1, "wall": 2.0}]
+    path = tmp_path / "summary.json"
+    path.write_text(json.dumps(summary))
+    ended = [Ended("predator_1", -9, 10), Ended("coordinator", -9, 20)]
+    assert finish(tmp_path, 0, path, record=False, config=CONFIG, ended=ended,
+                  interrupted=None) == STATUS_ENDED_EARLY
+    out = capsys.readouterr().out  # (exit status 3: the run's outputs are whole)
+    assert ("ended before the episode: predator_1 died (signal 9) at about tick 10, and a "
+            "robot of its id rejoined at tick 17; coordinator died (signal 9) at about tick "
+            "20\n") in out, out
 
 
 class _LingeringWorld:
