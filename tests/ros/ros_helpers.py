@@ -12,3 +12,16 @@ def spin_until(executor, done: Callable[[], bool], timeout: float = 10.0) -> boo
     while not done() and time.monotonic() < deadline:
         executor.spin_once(timeout_sec=0.05)
     return done()
+
+
+def refusal_against(executor, world, node, timeout: float = 30.0):
+    """``node``'s refusal (a ParameterError) once it has read ``world``'s run_config, or
+    None if it agreed; both nodes are destroyed after."""
+    for n in (world, node):
+        executor.add_node(n)
+    try:
+        spin_until(executor, lambda: node.refusal is not None or node.agreed, timeout)
+        return node.refusal
+    finally:
+        world.destroy_node()
+        node.destroy_node()
