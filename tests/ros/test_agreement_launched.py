@@ -183,3 +183,23 @@ def test_a_run_config_policy_this_robot_cannot_load_refuses(ros_context, executo
     assert str(refusal).startswith("parameter policy_file: "), refusal
     assert "elsewhere.json.gz" in str(refusal)
     assert bad.action_pub is None
+
+
+def test_a_robot_that_has_not_agreed_still_ends_on_the_final_state(ros_context):
+    """A state held for the agreement (a run_config that never comes: a world of another
+    build, a test double) must not keep the robot running past the episode."""
+    import numpy as np
+
+    from pursuit_sim.grid import Grid
+    from pursuit_sim.ros_world_messages import occupancy_grid
+
+    lone = bare_robot(ros_context, 0)
+    try:
+        lone._on_map(occupancy_grid(Grid(np.zeros((10, 12), bool), "torus"),
+                                    lone.get_clock().now().to_msg()))
+        assert lone.brain is not None and not lone.agreed
+        lone._on_state(WorldState(tick=5, width=12, height=10, topology="torus",
+                                  finished=True))
+        assert lone.finished and lone.sensed_tick is None
+    finally:
+        lone.destroy_node()

@@ -99,7 +99,6 @@ def write_outputs(episode: HeadlessEpisode, summary: dict, out: Path) -> None:
         raise
 
 
-
 class _Stage:
     """How far the run got, for the interrupt's line."""
 

@@ -11,6 +11,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 from dataclasses import replace
+from pathlib import Path
 
 from pursuit_coordinator.params import STRATEGIES
 from pursuit_predator.qlearning.loader import load_motion_policy
@@ -106,7 +107,10 @@ def run_config_from_args(args: argparse.Namespace) -> RunConfig:
         evader_types=types, evader_policy=args.evader_policy, radius=args.radius,
         max_ticks=args.ticks, seed=args.seed)
     policy = getattr(args, "policy", "")
-    config = replace(config, motion=args.motion, policy_file=policy,
+    # Absolute, once: the run's record and every robot then name one file, from any
+    # working directory (a robot started by hand takes the run's path).
+    config = replace(config, motion=args.motion,
+                     policy_file=str(Path(policy).resolve()) if policy else "",
                      learn_online=getattr(args, "learn_online", False),
                      coordinator=replace(base.coordinator, strategy=args.strategy))
     try:

@@ -168,7 +168,6 @@ def guarded_main(argv: Sequence[str], noted: Callable[[], str | None]) -> int:
         return INTERRUPTED
 
 
-
 def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if not (args.gif or args.png or args.summary):

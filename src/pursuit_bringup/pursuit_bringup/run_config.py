@@ -14,8 +14,7 @@ from typing import Any
 from pursuit_coordinator.params import CoordinatorParams
 from pursuit_predator.params import PredatorParams
 from pursuit_predator.qlearning.loader import MOTIONS as PREDATOR_MOTIONS
-from pursuit_predator.qlearning.loader import resolve_policy
-from pursuit_predator.qlearning.policy import file_sha256
+from pursuit_predator.qlearning.loader import policy_digest
 from pursuit_sim.config import WorldConfig
 from pursuit_sim.summary import POLICY_DIGEST
 
@@ -73,9 +72,8 @@ class RunConfig:
         run (None for greedy motion, or a file that cannot be read: the robots then
         refuse it themselves): the ``run_config`` the world publishes, which the robots
         check their policy against, and the summaries' record of it."""
-        path = resolve_policy(self.motion, self.policy_file)
         try:
-            digest = None if path is None else file_sha256(path)
+            digest = policy_digest(self.motion, self.policy_file)
         except OSError:
             digest = None
         return {**self.to_dict(), POLICY_DIGEST: digest}

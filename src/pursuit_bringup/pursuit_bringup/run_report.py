@@ -60,9 +60,14 @@ def _rejoined(summary: dict | None, name: str) -> str:
     if summary is None or not name.startswith("predator_"):
         return ""
     robot = int(name.removeprefix("predator_"))
-    ticks = [e["tick"] for e in summary.get("fault_events") or []
-             if e.get("event") == "rejoined" and e.get("who") == robot]
-    return f", and a robot of its id rejoined at tick {ticks[-1]}" if ticks else ""
+    if robot in (summary.get("offline_predators") or []):
+        return ""  # offline at the end: whatever came back before has gone again
+    events = [e for e in summary.get("fault_events") or []
+              if e.get("who") == robot and e.get("event") in ("offline", "rejoined")]
+    last = events[-1] if events else None
+    if last is None or last["event"] != "rejoined":
+        return ""
+    return f", and a robot of its id rejoined at tick {last['tick']}"
 
 
 def read_summary(path: Path) -> dict | None:

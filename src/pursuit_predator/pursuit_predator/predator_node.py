@@ -204,7 +204,8 @@ class PredatorNode(RobotAgreement, PredatorFaults, Node):
             # The run's settings first (``_on_run_config`` then hands this on): a robot
             # restarted mid-run gets the recent states replayed, maybe before the latched
             # run_config, and checking or sensing one with its own defaults (10 robots,
-            # greedy motion) refused the run it came to join.
+            # greedy motion) refused the run it came to join. The final state still ends it.
+            self.finished = self.finished or bool(message.finished)
             self.early_state = message
             return
         reason = state_tick(message.tick, None if self.state is None else self.state.tick)

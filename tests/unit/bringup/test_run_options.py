@@ -59,3 +59,19 @@ def test_an_out_that_cannot_be_written_is_refused_before_the_run(tmp_path, capsy
     err = capsys.readouterr().err
     assert err == f"experiment.sh run: --out: cannot write into {tmp_path}/a_file/run " \
         "(Not a directory)\n"
+
+
+def test_a_relative_policy_becomes_the_files_absolute_path(tmp_path, monkeypatch):
+    """The run's record and a robot started by hand in another folder name one file (a
+    relative path was looked up from each process's own working directory)."""
+    import shutil
+
+    from pursuit_bringup.options import parse_run_args
+    from pursuit_predator.qlearning.loader import default_policy_path
+
+    (tmp_path / "mine").mkdir()
+    shutil.copy(default_policy_path("joint"), tmp_path / "mine" / "joint.json.gz")
+    monkeypatch.chdir(tmp_path)
+    _, config = parse_run_args("run", ["--motion", "joint", "--policy", "mine/joint.json.gz"])
+    assert config.policy_file == str(tmp_path.resolve() / "mine" / "joint.json.gz")
+    assert config.published()["policy_file"] == config.policy_file

@@ -59,6 +59,22 @@ def test_a_dead_robot_replaced_by_hand_is_said_to_have_rejoined(tmp_path, capsys
             "20\n") in out, out
 
 
+def test_a_rejoin_before_the_death_is_not_said_to_replace_it(tmp_path, capsys):
+    """Offline under load, back, then dead for good: no robot took its place."""
+    summary = _summary_after(30, interrupted=False)
+    summary["fault_events"] = [{"tick": 12, "event": "offline", "who": 1, "wall": 1.0},
+                               {"tick": 17, "event": "rejoined", "who": 1, "wall": 2.0},
+                               {"tick": 25, "event": "offline", "who": 1, "wall": 3.0}]
+    summary["offline_predators"] = [1]
+    path = tmp_path / "summary.json"
+    path.write_text(json.dumps(summary))
+    finish(tmp_path, 0, path, record=False, config=CONFIG,
+           ended=[Ended("predator_1", -9, 25)], interrupted=None)
+    out = capsys.readouterr().out
+    assert "predator_1 died (signal 9) at about tick 25\n" in out, out
+    assert "rejoined" not in out
+
+
 class _LingeringWorld:
     """The world after its final state: still running for a few polls (its linger)."""
 

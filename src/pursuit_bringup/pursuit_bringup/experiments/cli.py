@@ -24,8 +24,8 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict
 from pathlib import Path
 
-from pursuit_predator.qlearning.loader import load_motion_policy, resolve_policy
-from pursuit_predator.qlearning.policy import PolicyError, file_sha256
+from pursuit_predator.qlearning.loader import load_motion_policy, policy_digest, resolve_policy
+from pursuit_predator.qlearning.policy import PolicyError
 from pursuit_sim.atomic_file import unwritable
 from pursuit_sim.ros_signals import raise_interrupt
 
@@ -114,8 +114,9 @@ def policies(experiments: list[str], settings: Settings) -> dict[str, str]:
             raise ValueError(f"the {motion} policy ({motion} Q-learning motion): {error}; "
                              f"train one with 'experiment.sh train --motion {motion}' and "
                              f"pass --{motion}-policy FILE") from None
-        path = resolve_policy(motion, settings.policy_file(motion))
-        out[motion] = f"{path} (sha256 {file_sha256(path)[:16]})"
+        given = settings.policy_file(motion)
+        out[motion] = (f"{resolve_policy(motion, given)} "
+                       f"(sha256 {policy_digest(motion, given)[:16]})")
     return out
 
 
@@ -291,7 +292,6 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     finally:
         signal.signal(signal.SIGTERM, previous)
-
 
 
 def _kept(out: Path) -> str:

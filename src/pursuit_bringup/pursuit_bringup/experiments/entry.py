@@ -20,7 +20,6 @@ MODULES = {"run": "pursuit_bringup.headless", "train": "pursuit_bringup.train_cl
               for c in ("fig2", "fig3", "table3", "all", "report")}}
 
 
-
 def main(argv: list[str] | None = None) -> int:
     signal.signal(signal.SIGTERM, raise_interrupt)  # a kill stops as Ctrl-C does
     argv = list(sys.argv[1:] if argv is None else argv)

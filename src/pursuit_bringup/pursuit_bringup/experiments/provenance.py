@@ -11,8 +11,7 @@ import json
 from functools import cache
 from pathlib import Path
 
-from pursuit_predator.qlearning.loader import resolve_policy
-from pursuit_predator.qlearning.policy import file_sha256
+from pursuit_predator.qlearning.loader import policy_digest
 
 from ..run_config import RunConfig
 
@@ -46,10 +45,7 @@ def sources_digest(packages: tuple[str, ...]) -> str:
     return digest.hexdigest()
 
 
-@cache
-def _policy_digest(motion: str, policy_file: str) -> str | None:
-    path = resolve_policy(motion, policy_file)
-    return None if path is None else file_sha256(path)
+_policy_digest = cache(policy_digest)  # read once per file, for every episode
 
 
 def provenance(config: RunConfig) -> str:

@@ -15,7 +15,7 @@ from pursuit_sim.grid import Grid
 
 from .config import LEARNERS
 from .motion import TeamMotion
-from .policy import PolicyError, QPolicy, load_policy
+from .policy import PolicyError, QPolicy, file_sha256, load_policy
 
 MOTIONS = ("greedy", *LEARNERS)
 PACKAGE = "pursuit_predator"
@@ -47,6 +47,13 @@ def resolve_policy(motion: str, policy_file: str = "") -> Path | None:
     if motion == "greedy":
         return None
     return Path(policy_file) if policy_file else default_policy_path(motion)
+
+
+def policy_digest(motion: str, policy_file: str = "") -> str | None:
+    """The SHA-256 of the policy file a motion runs (None for greedy); OSError if the
+    file cannot be read."""
+    path = resolve_policy(motion, policy_file)
+    return None if path is None else file_sha256(path)
 
 
 def load_motion_policy(motion: str, policy_file: str = "") -> QPolicy | None:
