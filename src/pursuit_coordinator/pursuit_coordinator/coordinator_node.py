@@ -13,7 +13,7 @@ import pursuit_sim.ros_signals  # noqa: F401 - first: notes a signal during the 
 
 # isort: split
 import sys
-from dataclasses import asdict, fields, replace
+from dataclasses import asdict
 
 from pursuit_msgs.msg import (
     AttributeArray,
@@ -42,10 +42,10 @@ from pursuit_sim.ros_interface import (
 )
 from pursuit_sim.ros_parameters import (
     ParameterError,
-    built,
     declare_dataclass,
     declare_value,
     given_parameters,
+    with_values,
 )
 from pursuit_sim.validation import (
     MAX_CELLS,
@@ -134,21 +134,15 @@ class CoordinatorNode(Node):
         parameters (``CoordinatorParams``) agree the same way when the run's
         configuration has them (the launcher's whole one)."""
         own = {**asdict(self.params), "seed": self.seed, "n_predators": self.expected_predators}
-        names = {f.name for f in fields(CoordinatorParams)}
-        agreed: list[CoordinatorParams] = []
-
-        def check(values: dict, _run: dict) -> None:
-            agreed.append(built(lambda: replace(
-                self.params, **{k: v for k, v in values.items() if k in names}).validate()))
-
         # Once a tick was formed (a late run_config) nothing can be taken any more.
         settled = settle_with_world(self, message.data, own, frozen=self.tick is not None,
-                                    check=check, sections=("coordinator",))
+                                    check=lambda values, _run: with_values(self.params, values),
+                                    sections=("coordinator",))
         if settled is None:
             return
-        _, values, adopted = settled
+        _, values, adopted, params = settled
         if set(adopted) - {"n_predators"}:
-            self.seed, self.params = values["seed"], agreed[0]
+            self.seed, self.params = values["seed"], params
             self.coordinator = Coordinator(self.params, coordinator_rng(self.seed),
                                            self._history())
         if "n_predators" in adopted:

@@ -8,12 +8,12 @@ taken from the world; and a policy trained in another setting is named once.
 
 from __future__ import annotations
 
-from dataclasses import asdict, fields, replace
+from dataclasses import asdict, replace
 
 from std_msgs.msg import String
 
 from pursuit_sim.ros_interface import settle_with_world
-from pursuit_sim.ros_parameters import ParameterError, built
+from pursuit_sim.ros_parameters import ParameterError, with_values
 from pursuit_sim.summary import POLICY_DIGEST
 
 from .params import PredatorParams
@@ -41,16 +41,13 @@ class RobotAgreement:
         its action topic; a value left unset is taken from the world. The brain is
         rebuilt if the map came first and a value it was built with changed."""
         # Once the robot has sensed (a late run_config) nothing can be taken any more.
-        checked: list = []  # (params, policy file, policy) agreed, by _check_values
         settled = settle_with_world(self, message.data, self._shared_values(),
                                     frozen=self.sensed_tick is not None,
-                                    check=lambda values, run: checked.append(
-                                        self._check_values(values, run)),
-                                    sections=("predator",), top=RUN_KEYS)
+                                    check=self._check_values, sections=("predator",),
+                                    top=RUN_KEYS)
         if settled is None:
             return
-        world, values, adopted = settled
-        params, policy_file, policy = checked[0]
+        world, values, adopted, (params, policy_file, policy) = settled
         if policy is not self.policy:
             if policy_file != self.policy_file:
                 self.get_logger().info(f"the world's policy_file {policy_file} (left unset "
@@ -95,9 +92,7 @@ class RobotAgreement:
             raise ParameterError(f"parameter id must be < n_predators "
                                  f"({values['n_predators']}, the world's), got "
                                  f"{self.predator_id}")
-        names = {f.name for f in fields(PredatorParams)}
-        params = built(lambda: replace(
-            self.params, **{k: v for k, v in values.items() if k in names}).validate())
+        params = with_values(self.params, values)
         own_path = "policy_file" in self._given or self.sensed_tick is not None
         policy_file = self.policy_file if own_path else run.get("policy_file", "")
         if not isinstance(policy_file, str):

@@ -211,15 +211,16 @@ def refuse(node, error: ParameterError) -> None:
 
 
 def settle_with_world(node, text: str, own: dict[str, Any], frozen: bool,
-                      check: Callable[[dict[str, Any], dict], None] | None = None,
+                      check: Callable[[dict[str, Any], dict], Any] | None = None,
                       sections: tuple[str, ...] = (), top: tuple[str, ...] = (),
-                      ) -> tuple[dict, dict[str, Any], list[str]] | None:
+                      ) -> tuple[dict, dict[str, Any], list[str], Any] | None:
     """A node's side of the world's ``run_config`` (``text``): ``own`` (name -> value)
     settled by ``agree`` against the run's values (``run_settings``: the world section,
     the node's ``sections``, the ``top``-level keys; every value counts as given once
     ``frozen``: the node has started its ticks and can take nothing more), then
     ``check(values, the run's values)``, which may refuse (ParameterError). Returns (the
-    world's section, the values, the names taken from the world, logged) once agreed;
+    world's section, the values, the names taken from the world, logged, what ``check``
+    returned) once agreed;
     None when the node has agreed or refused already, the message is not the world's
     JSON (dropped and counted), or a value disagrees (refused, ``refuse``)."""
     if node.agreed or node.refusal is not None:
@@ -231,8 +232,7 @@ def settle_with_world(node, text: str, own: dict[str, Any], frozen: bool,
     world, shared = settings
     try:
         values, adopted = agree(own, set(own) if frozen else node._given, shared)
-        if check is not None:
-            check(values, shared)
+        checked = None if check is None else check(values, shared)
     except ParameterError as error:
         refuse(node, error)
         return None
@@ -241,7 +241,7 @@ def settle_with_world(node, text: str, own: dict[str, Any], frozen: bool,
         node.taken_from_world = adopted
         node.get_logger().info("the world's " + ", ".join(
             f"{name} {values[name]}" for name in adopted) + " (left unset here)")
-    return world, values, adopted
+    return world, values, adopted, checked
 
 
 def steady_timer(node, period: float, callback):

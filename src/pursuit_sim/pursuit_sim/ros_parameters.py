@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable
-from dataclasses import MISSING, fields
+from dataclasses import MISSING, fields, replace
 from typing import Any
 
 from rcl_interfaces.msg import ParameterDescriptor
@@ -160,6 +160,14 @@ def _ros_value(value: Any) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     return str(value)
+
+
+def with_values(params, values: dict[str, Any]):
+    """``params`` (a frozen dataclass with ``validate``) with each of its fields that
+    ``values`` names set to that value; a set that does not fit is a ParameterError."""
+    names = {f.name for f in fields(params)}
+    return built(lambda: replace(params, **{k: v for k, v in values.items()
+                                            if k in names}).validate())
 
 
 def built(make: Callable[[], object]):
