@@ -62,10 +62,6 @@ from .evaders import EvaderRegistry, EvaderReport, coordinator_rng
 from .history import History
 from .params import CoordinatorParams
 
-# What the coordinator must share with the world, by the world's parameter names: the
-# run's seed (the coordinator draws its own stream from it) and size. Left unset, each
-# takes the world's value.
-MUST_AGREE = ("seed", "n_predators")
 
 class CoordinatorNode(Node):
     """Forms and publishes the teams of every tick."""
@@ -103,7 +99,7 @@ class CoordinatorNode(Node):
         self.dropped = self._drop.counts  # by reason, for summaries and tests
         self.finished = False
         self.refusal: ParameterError | None = None  # raised by the spin loop (refuse)
-        self.agreed = False  # the world's run_config checked (MUST_AGREE)
+        self.agreed = False  # the world's run_config checked (_on_run_config)
         self.taken_from_world: list[str] = []
         self._given = given_parameters(self)
         t = self.topics
@@ -128,11 +124,12 @@ class CoordinatorNode(Node):
                                      every_robot)]
 
     def _on_run_config(self, message: String) -> None:
-        """The world's configuration (latched): a MUST_AGREE value this node was given
-        must equal the world's, else it refuses in one line before it announces its
-        teams topic; a value left unset is taken from the world. The strategy's
-        parameters (``CoordinatorParams``) agree the same way when the run's
-        configuration has them (the launcher's whole one)."""
+        """The world's configuration (latched): the run's seed (the coordinator draws its
+        own stream from it) and size, if this node was given them, must equal the
+        world's, else it refuses in one line before it announces its teams topic; a value
+        left unset is taken from the world. The strategy's parameters
+        (``CoordinatorParams``) agree the same way when the run's configuration has them
+        (the launcher's whole one)."""
         own = {**asdict(self.params), "seed": self.seed, "n_predators": self.expected_predators}
         # Once a tick was formed (a late run_config) nothing can be taken any more.
         settled = settle_with_world(self, message.data, own, frozen=self.tick is not None,

@@ -36,8 +36,8 @@ class RobotAgreement:
                 "l1": w.l1, "l2": w.l2, "l3": w.l3, "l4": w.l4}
 
     def _on_run_config(self, message: String) -> None:
-        """The world's configuration (latched): a MUST_AGREE value this robot was given
-        must equal the world's, else the robot refuses in one line before it announces
+        """The world's configuration (latched): a value of ``_shared_values`` this robot
+        was given must equal the world's, else the robot refuses in one line before it announces
         its action topic; a value left unset is taken from the world. The brain is
         rebuilt if the map came first and a value it was built with changed."""
         # Once the robot has sensed (a late run_config) nothing can be taken any more.

@@ -21,11 +21,9 @@ from . import ros_signals  # noqa: F401 - first: notes a signal during the impor
 
 # isort: split
 import json
-import signal
 import sys
 import time
 from dataclasses import asdict
-from pathlib import Path
 
 from nav_msgs.msg import OccupancyGrid
 from pursuit_msgs.msg import CaptureEvent, Observation, PredatorAction, TeamAssignmentArray
@@ -35,7 +33,6 @@ from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
 from . import ros_world_messages as wm
-from .atomic_file import unwritable
 from .config import WorldConfig
 from .metrics import EpisodeMetrics
 from .protocol import Deadline, MissedTicks, TickInbox
@@ -60,16 +57,16 @@ from .ros_parameters import (
     declare_value,
     warn_unknown_parameters,
 )
+from .ros_world_ending import WorldEnding, stop_on_signals
 from .ros_world_faults import COORDINATOR_KEY, WorldFaults
 from .ros_world_startup import WorldStartup
-from .summary import episode_summary, write_summary
 from .validation import Limits, check_action, check_teams
 from .world import World
 
 COORDINATOR = 0  # the one sender of the teams inbox
 
 
-class WorldNode(WorldStartup, WorldFaults, Node):
+class WorldNode(WorldStartup, WorldEnding, WorldFaults, Node):
     """The world of one episode, stepped by the robots' actions."""
 
     def __init__(self, **kwargs):
@@ -275,30 +272,6 @@ class WorldNode(WorldStartup, WorldFaults, Node):
         if self.phase == "acting" and self.actions.complete and self.teams_inbox.complete:
             self._finish_tick()
 
-    @staticmethod
-    def _new_summary_path(path: str) -> str:
-        """Refused at start, not after the episode: a path holding a summary already (a
-        run never overwrites one, e.g. an old run's params.yaml reused), or a folder
-        nothing can be written into (the summary would be lost at the end)."""
-        if not path:
-            return path
-        target = Path(path)
-        if target.exists():
-            raise ParameterError(f"parameter summary_path: {path} exists (a run never "
-                                 "overwrites one); give a new path")
-        reason = unwritable(target.parent)
-        if reason:
-            raise ParameterError(f"parameter summary_path: {reason}")
-        return path
-
-    def request_stop(self, why: str) -> None:
-        """End the episode at the next tick boundary (SIGINT, SIGTERM): only a flag here,
-        so it may come at any moment, inside a callback too."""
-        if self.stop_requested is None:
-            self.stop_requested = why
-        else:
-            self.stop_now = True
-
     def _on_timer(self) -> None:
         if self.stop_requested and self.phase == "discovery":
             self.get_logger().info(f"{self.stop_requested} before tick 0: no episode, no "
@@ -348,40 +321,6 @@ class WorldNode(WorldStartup, WorldFaults, Node):
         else:
             self._begin_tick()
 
-    def _finish_episode(self) -> None:
-        self.phase = "finished"
-        self.interrupted = not self.metrics.done
-        self._end_time = self._now()
-        # The summary first: the final state makes every other node exit, and a
-        # launcher that sees one exit before summary.json exists counts it a death.
-        summary = self.summary()
-        if self.summary_path:
-            write_summary(summary, self.summary_path)
-        stamp = self._stamp()
-        self.state_pub.publish(self._state_message(stamp, finished=True))
-        self._publish_markers(stamp, force=True)
-        rate = summary["ticks"] / max(summary["wall_seconds"] or 0.0, 1e-9)
-        how = f"interrupted ({self.stop_requested})" if self.interrupted else "over"
-        self.get_logger().info(
-            f"episode {how} after {summary['ticks']} ticks ({rate:.0f} ticks/s): "
-            f"{summary['n_captures']} captures, capture_time {summary['capture_time']}, "
-            f"censored {summary['censored']}")
-        self.finished = True
-
-    def summary(self) -> dict:
-        offline = [i for i, up in enumerate(self.world.online) if not up]
-        dropped = dict(self.dropped)
-        start = self._first_tick_time or self._started
-        wall = (self._end_time or self._now()) - start
-        summary = episode_summary(self.metrics, self.run_config, runner="ros",
-                                  width=self.grid.width, dropped_messages=dropped,
-                                  missed_actions=self.missed_actions,
-                                  offline_predators=offline, faults=self.faults,
-                                  fault_events=self.fault_events, wall_seconds=wall)
-        if self.interrupted:  # only then: a full episode's summary keeps the common schema
-            summary["interrupted"] = True
-        return summary
-
     def _on_liveliness(self, key, alive_count: int) -> None:
         """``WorldFaults``', but once the episode is over the graph leaving (robots and
         the coordinator exit on the final state while the world lingers) is no fault:
@@ -402,24 +341,6 @@ class WorldNode(WorldStartup, WorldFaults, Node):
 
 
 LINGER = 1.0  # s of spinning after the final state, so late readers get it
-STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
-
-
-def stop_on_signals(node: WorldNode) -> None:
-    """From here on SIGINT and SIGTERM ask the world to end its episode
-    (``request_stop``), in place of the nodes' common handling (``ros_signals``: stop at
-    the next spin turn, which would leave the robots without a final state and the run
-    without a summary) and of rclpy's, if installed (a KeyboardInterrupt raised inside
-    whatever callback runs: "[FATAL] Exception in 'timers' callback"). The handler only
-    sets a flag. A signal before this (during construction) still stops the node the
-    common way: there is no episode yet."""
-    import rclpy.signals
-
-    rclpy.signals.uninstall_signal_handlers()
-    for sig in STOP_SIGNALS:
-        signal.signal(sig, lambda signum, _frame: node.request_stop(signal.Signals(signum).name))
-
-
 def main(argv: list[str] | None = None) -> int:
     """``run_node``'s, with ``stop_on_signals``: spin until the episode is over (or was
     stopped before tick 0), then linger ``LINGER`` s."""
