@@ -16,7 +16,10 @@ Two scenarios, through the headless runner (``pursuit_bringup.episode``) exactly
   row and one BFS tree at 128 x 128 against scipy's ``shortest_path``; ``--gc``
   plays the scale ticks twice, stepping by hand (the collector as Python sets it) and
   through ``run()`` (what was alive after the first tick frozen), and prints the
-  collector's ms a tick of each (a ``gc.callbacks`` timer).
+  collector's ms a tick of each (a ``gc.callbacks`` timer); ``--per-tick`` plays the
+  scale episode to its end (or ``--ticks``) as ``run()`` does and prints every tick's
+  ms and team formation's within it, with the whole episode's ticks/s and the steady
+  ticks' (after the first five, which form the teams of every evader seen at once).
 
 Prints a line per scenario and one JSON line.
 
@@ -140,6 +143,48 @@ def scale(ticks: int, seed: int, parts: bool, by_hand: bool = False) -> dict:
     return out
 
 
+def per_tick(ticks: int | None, seed: int) -> dict:
+    """Every scale tick's ms and team formation's (the coordinator's step) within it,
+    stepped as ``run()`` steps (the first tick, then the rest frozen), to the episode's
+    end or ``ticks``."""
+    config = RunConfig().with_world(seed=seed, **SCALE)
+    if ticks:
+        config = replace(config, world=replace(config.world, max_ticks=ticks))
+    episode = HeadlessEpisode(config)
+    clock, teams = time.perf_counter, [0.0]
+    form = episode.coordinator.step
+
+    def timed_form(*args, **kwargs):
+        start = clock()
+        try:
+            return form(*args, **kwargs)
+        finally:
+            teams[0] += clock() - start
+
+    episode.coordinator.step = timed_form
+    ms: list[tuple[float, float]] = []
+
+    def one_tick() -> None:
+        teams[0], start = 0.0, clock()
+        episode.step()
+        ms.append(((clock() - start) * 1e3, teams[0] * 1e3))
+
+    one_tick()
+    with frozen_after_set_up():
+        while not episode.done:
+            one_tick()
+    total = [t for t, _ in ms]
+    steady = total[STEADY_AFTER:]
+    return {"scenario": "scale", "seed": seed, "ticks": len(ms),
+            "done": episode.metrics.done, "ticks_per_s": round(len(ms) / sum(total) * 1e3, 2),
+            "steady_ticks_per_s": round(len(steady) / sum(steady) * 1e3, 2) if steady else None,
+            "median_ms": round(float(sorted(total)[len(total) // 2]), 1),
+            "ms": [round(t, 1) for t in total], "teams_ms": [round(f, 1) for _, f in ms]}
+
+
+STEADY_AFTER = 5  # the first ticks form the teams of every evader seen at once
+
+
 def collector(ticks: int, seed: int) -> dict:
     """The scale ticks stepped by hand and through ``run()``, the collector's time of
     each (every collection, and the full ones apart)."""
@@ -218,14 +263,29 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", choices=("paper", "scale", "both"), default="both")
     parser.add_argument("--seeds", type=int, default=12, help="paper: seeds 0..S-1")
-    parser.add_argument("--ticks", type=int, default=20, help="scale: ticks to play")
+    parser.add_argument("--ticks", type=int, default=None,
+                        help="scale: ticks to play (default 20; --per-tick: to the end)")
     parser.add_argument("--parts", action="store_true", help="scale: time each step")
     parser.add_argument("--profile", action="store_true", help="scale: cProfile the ticks")
     parser.add_argument("--warm", type=int, default=5, help="profile: ticks before it")
     parser.add_argument("--rows", action="store_true", help="time one distance row")
     parser.add_argument("--gc", action="store_true",
                         help="scale: the collector's cost, stepped by hand against run()")
+    parser.add_argument("--per-tick", action="store_true",
+                        help="scale: every tick's ms to the episode's end (or --ticks if "
+                             "given), team formation's within it")
     args = parser.parse_args()
+    if args.per_tick:
+        r = per_tick(args.ticks, 0)
+        for k, (t, f) in enumerate(zip(r["ms"], r["teams_ms"], strict=True)):
+            print(f"tick {k:3d}: {t:6.1f} ms, team formation {f:6.1f}")
+        print(f"scale, seed 0: {r['ticks']} ticks{' (the whole episode)' if r['done'] else ''}"
+              f" = {r['ticks_per_s']:.2f} ticks/s; after tick {STEADY_AFTER - 1}: "
+              f"{r['steady_ticks_per_s']} ticks/s; median tick {r['median_ms']} ms "
+              f"(goal {SCALE_GOAL:g} ticks/s)")
+        print(json.dumps({"bench": "headless_per_tick"} | r))
+        return
+    args.ticks = args.ticks or 20
     if args.gc:
         r = collector(args.ticks, 0)
         for name, v in r.items():

@@ -19,7 +19,8 @@ from pathlib import Path
 BEGIN, END = "<!-- bench:begin -->", "<!-- bench:end -->"
 BENCHES = ("headless", "pettingzoo", "world", "predator", "team_formation", "ros_ticks",
            "ros_sweep")
-OPTIONAL = ("protocol_floor", "headless_gc", "first_ticks")  # newer: older folders lack them
+OPTIONAL = ("protocol_floor", "headless_gc", "first_ticks",  # newer: older folders lack them
+            "headless_per_tick")
 
 
 def load(folder: Path) -> dict[str, dict]:
@@ -113,7 +114,22 @@ def render(r: dict[str, dict], folder: Path) -> str:
                 f"{gc['by_hand']['full_gc_ms_per_tick']}); through `run()`, what was alive "
                 f"after the first tick frozen, {gc['run']['ticks_per_s']} ticks/s, "
                 f"{gc['run']['gc_ms_per_tick']} ms ({gc['run']['full_gc_ms_per_tick']}).", ""]
+    if "headless_per_tick" in r:
+        out += per_tick_line(r["headless_per_tick"])
     return "\n".join(out)
+
+
+def per_tick_line(pt: dict) -> list[str]:
+    """The scale episode tick by tick (``bench_headless.py --per-tick``) in one line."""
+    played = "the whole episode" if pt["done"] else "the first ticks"
+    steady = (f"; after the first five, {pt['steady_ticks_per_s']} ticks/s"
+              if pt["steady_ticks_per_s"] is not None else "")
+    first = ", ".join(f"{t:g} ({f:g})" for t, f in zip(pt["ms"][:5], pt["teams_ms"][:5],
+                                                       strict=False))
+    return [f"Tick by tick (`bench_headless.py --per-tick`, seed {pt['seed']}, {played}): "
+            f"{pt['ticks']} ticks at {pt['ticks_per_s']} ticks/s{steady}, median tick "
+            f"{pt['median_ms']} ms; the first ticks {first} ms (team formation in brackets: "
+            "they form the teams of every evader seen at once).", ""]
 
 
 def write(doc: Path, body: str) -> None:

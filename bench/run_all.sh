@@ -38,6 +38,11 @@ run() {  # run NAME ARGS...: one bench, its output kept, its last line as JSON
 }
 run headless bench/bench_headless.py --seeds "$seeds" --ticks "$ticks" --parts
 run headless_gc bench/bench_headless.py --gc --ticks "$ticks"
+if [ "$quick" = 1 ]; then
+  run headless_per_tick bench/bench_headless.py --per-tick --ticks "$ticks"
+else
+  run headless_per_tick bench/bench_headless.py --per-tick
+fi
 run pettingzoo bench/bench_pettingzoo.py --steps "$pz" --ours-steps "$steps"
 run world bench/bench_world.py --steps "$steps"
 run predator bench/bench_predator.py --seeds "$seeds"

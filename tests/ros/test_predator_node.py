@@ -98,6 +98,7 @@ def test_robot_senses_acts_and_drops_bad_messages(ros_context, executor):
         assert action.tick == 0 and action.team_evader_id == 0 and action.has_target
         assert action.action == PredatorAction.EAST  # towards the evader at (4, 2)
         assert robot.dropped == {"unknown_sender": 1, "future": 1, "invalid": 1}
+        assert action.dropped_messages == 3  # the world's summary lists it
         feeder.tick(1, Cell(x=3, y=2), other, Cell(x=5, y=2))
         assert spin_until(executor, lambda: robot.sensed_tick == 1, 10.0)
         feeder.teams.publish(TeamAssignmentArray(tick=0, sightings=relayed[-1:]))  # stale

@@ -20,7 +20,7 @@ def test_ros_run_equals_headless_run(ros_context, executor, seed):
     ros = run_graph(ros_context, executor, config, timeout=120.0)
     headless = run_headless(config)
     assert ros["missed_actions"] == 0
-    assert ros["dropped_messages"] == {}
+    assert ros["dropped_messages"] == {} and ros["dropped_by_nodes"] == {}
     assert comparable(ros) == comparable(headless)
 
 

@@ -47,14 +47,19 @@ class StandIns(Node):
         self.states.append(state)
         if state.finished:
             return
-        self.teams.publish(TeamAssignmentArray(tick=state.tick))
+        # Bad stand-ins also say they dropped messages themselves: the coordinator 2,
+        # robot 1 one more each tick (the invalid action's 99 must not count).
+        self.teams.publish(TeamAssignmentArray(tick=state.tick,
+                                               dropped_messages=2 if self.bad else 0))
         if self.bad and state.tick == 2:
-            self.actions[0].publish(PredatorAction(tick=state.tick, predator_id=1, action=1))
+            self.actions[0].publish(PredatorAction(tick=state.tick, predator_id=1, action=1,
+                                                   dropped_messages=99))
             self.actions[0].publish(PredatorAction(tick=state.tick + 5, predator_id=0))
             self.actions[1].publish(PredatorAction(tick=state.tick, predator_id=1, action=9))
         for i, publisher in enumerate(self.actions):
-            publisher.publish(PredatorAction(tick=state.tick, predator_id=i,
-                                             action=int(self.rng.integers(0, 5))))
+            publisher.publish(PredatorAction(
+                tick=state.tick, predator_id=i, action=int(self.rng.integers(0, 5)),
+                dropped_messages=state.tick if self.bad and i == 1 else 0))
         if self.bad and state.tick == 3:
             self.actions[2].publish(PredatorAction(tick=1, predator_id=2, action=0))
 
@@ -86,6 +91,7 @@ def test_world_steps_with_stand_ins_and_a_late_subscriber_gets_the_map(ros_conte
         assert ticks == list(range(12))
         summary = node.summary()
         assert summary["ticks"] == 12 and summary["missed_actions"] == 0
+        assert summary["dropped_by_nodes"] == {}
     finally:
         for n in (node, robots, late):
             if n is not None:
@@ -102,6 +108,8 @@ def test_bad_actions_are_dropped_and_counted_not_fatal(ros_context, executor):
         assert dropped.get("invalid") == 2      # wrong id on a topic; action 9
         assert dropped.get("future") == 1       # five ticks ahead
         assert dropped.get("stale") == 1        # tick 1 during tick 3
+        # the nodes' own counts, the highest each valid message carried (ticks 0..11)
+        assert node.summary()["dropped_by_nodes"] == {"coordinator": 2, "predator_1": 11}
         assert node.summary()["ticks"] == 12
     finally:
         node.destroy_node()

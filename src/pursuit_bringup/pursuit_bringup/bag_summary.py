@@ -16,8 +16,11 @@ the graph published, tick by tick, and fed to the same ``EpisodeMetrics`` and
 
 Transport fields: ``missed_actions`` counts the online robots without a recorded action
 for a tick, ``offline_predators`` comes from the final state and ``wall_seconds`` from
-the stamps of the first and final states; ``dropped_messages``, ``faults`` and
-``fault_events`` are the world's own counters, not in a bag (null: unknown, not none).
+the stamps of the first and final states, ``dropped_by_nodes`` from the counts that
+every recorded action and teams message carries (the highest per node, as the world
+keeps them; null for a bag recorded before the messages had them);
+``dropped_messages``, ``faults`` and ``fault_events`` are the world's own counters, not
+in a bag (null: unknown, not none).
 
 A final state before the episode's end (neither the m-th capture nor the tick limit) is
 the world's answer to Ctrl-C or SIGTERM: the summary is then marked ``"interrupted":
@@ -37,7 +40,7 @@ import numpy as np
 from pursuit_sim.events import CaptureEvent, TickResult
 from pursuit_sim.grid import ACTIONS, STAY, Grid
 from pursuit_sim.metrics import EpisodeMetrics
-from pursuit_sim.summary import episode_summary
+from pursuit_sim.summary import episode_summary, nodes_that_dropped
 
 from .bag_episode import _blocked, _index, _only_map, _states_by_tick
 from .bag_io import DEFAULT_PREFIX, BagError, bag_topics, normalise_prefix, read_bag
@@ -48,7 +51,8 @@ ROBOT_TOPIC = re.compile(r"/predator_(\d+)/(action|observation)")
 def summary_from_bag(path: str | os.PathLike, prefix: str = DEFAULT_PREFIX) -> dict[str, Any]:
     """The run's summary as the world wrote it (equal under ``summary.comparable``)."""
     prefix = normalise_prefix(prefix)
-    names = {k: f"{prefix}/{k}" for k in ("map", "world_state", "captures", "run_config")}
+    names = {k: f"{prefix}/{k}" for k in ("map", "world_state", "captures", "run_config",
+                                          "teams")}
     robot_topics = [t for t in bag_topics(path)
                     if t.startswith(prefix + "/") and ROBOT_TOPIC.fullmatch(t[len(prefix):])]
     bag = read_bag(path, [*names.values(), *robot_topics])
@@ -70,6 +74,7 @@ def summary_from_bag(path: str | os.PathLike, prefix: str = DEFAULT_PREFIX) -> d
         missed_actions=_missed(states, actions),
         offline_predators=[p.id for p in states[-1].predators if not p.online],
         wall_seconds=_seconds(states[-1]) - _seconds(states[0]))
+    summary["dropped_by_nodes"] = _node_drops(bag, prefix, robot_topics, names["teams"])
     if not metrics.done:  # the world ended the episode early (SIGINT, SIGTERM)
         summary["interrupted"] = True
     # The world's counters are not recorded: unknown here, which {} or [] would deny.
@@ -103,6 +108,24 @@ def _robot_messages(bag: Mapping[str, list], prefix: str, topics: Sequence[str],
             else:
                 seen.setdefault(tick, set()).update(int(e.id) for e in message.evaders)
     return actions, seen
+
+
+def _node_drops(bag: Mapping[str, list], prefix: str, robot_topics: Sequence[str],
+                teams_topic: str) -> dict[str, int] | None:
+    """Each node's own count of dropped messages, the highest its recorded actions (a
+    robot) or teams (the coordinator) carry, as ``episode_summary`` lists them; None when
+    a message has no such field (a bag recorded before it existed)."""
+    sources = [("coordinator", bag.get(teams_topic, []))] + [
+        (f"predator_{ROBOT_TOPIC.fullmatch(t[len(prefix):]).group(1)}", bag[t])
+        for t in robot_topics if t.endswith("/action")]
+    counts: dict[str, int] = {}
+    for name, messages in sources:
+        for _, message in messages:
+            count = getattr(message, "dropped_messages", None)
+            if count is None:
+                return None
+            counts[name] = max(counts.get(name, 0), int(count))
+    return nodes_that_dropped(counts)
 
 
 def _replay_metrics(config: Mapping[str, Any], states: Sequence[Any], grid: Grid,

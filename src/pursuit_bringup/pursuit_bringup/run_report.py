@@ -233,7 +233,21 @@ def _episode_words(summary: dict) -> str:
           and "max_ticks" in summary.get("config", {}).get("world", {}) else "")
     return (f"{summary['ticks']}{of} ticks, {summary['n_captures']} captures, capture_time "
             f"{summary['capture_time']}, total reward {summary['total_reward']:g}"
-            + (f", offline predators {offline}" if offline else ""))
+            + (f", offline predators {offline}" if offline else "") + _drop_words(summary))
+
+
+def _drop_words(summary: dict) -> str:
+    """", messages dropped by ..." when any node dropped some (the world's by reason,
+    the others' own counts), else nothing; each node's log names the first of each
+    reason."""
+    counts = dict(summary.get("dropped_by_nodes") or {})
+    world = sum((summary.get("dropped_messages") or {}).values())
+    if world:
+        counts = {"world": world, **counts}
+    if not counts:
+        return ""
+    named = ", ".join(f"{name} {count}" for name, count in counts.items())
+    return f", messages dropped by {named} (logs/<node>.log names the first of each reason)"
 
 
 def _no_summary_why(folder: Path) -> str:

@@ -254,7 +254,8 @@ class CoordinatorNode(Node):
         self.teams_pub.publish(TeamAssignmentArray(
             header=Header(stamp=self.get_clock().now().to_msg(), frame_id="map"),
             tick=tick, teams=[team_message(t) for t in teams],
-            sightings=[message for _, message in received], missing_inputs=missing))
+            sightings=[message for _, message in received], missing_inputs=missing,
+            dropped_messages=self._drop.total))
         self.published_tick = tick
 
     def _announce_if_ready(self) -> None:

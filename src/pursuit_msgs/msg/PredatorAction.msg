@@ -14,3 +14,5 @@ Cell target
 int32 team_evader_id       # the evader its team hunts, -1 when searching
 bool partial_input         # true when the robot acted at its input timeout, without the
                            # teams or some robot's sightings of this tick
+uint32 dropped_messages    # messages this robot has dropped so far in the run, every reason
+                           # (its log names the first of each); the world's summary lists it

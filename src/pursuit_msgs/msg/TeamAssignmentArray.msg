@@ -7,3 +7,5 @@ SightingArray[] sightings  # every online robot's sightings of this tick, relaye
                            # one message instead of one per robot
 uint16[] missing_inputs    # robots the coordinator waited for but formed these teams
                            # without (its input timeout passed): empty on a normal tick
+uint32 dropped_messages    # messages the coordinator has dropped so far in the run, every
+                           # reason (its log names the first of each)

@@ -274,7 +274,8 @@ class PredatorNode(RobotAgreement, RobotInputs, PredatorFaults, Node):
         message = PredatorAction(header=self._header(), tick=tick,
                                  predator_id=self.predator_id, action=int(action),
                                  has_target=target is not None, team_evader_id=team_of,
-                                 partial_input=timed_out)
+                                 partial_input=timed_out,
+                                 dropped_messages=self._drop.total)
         if target is not None:
             message.target = to_cell(target, self.brain.grid.width)
         if self.action_pub is None:  # the world started without waiting for us

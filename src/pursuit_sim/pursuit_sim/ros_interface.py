@@ -268,6 +268,12 @@ class DropLog:
             self.logger.warning(f"dropped ({reason}): {what}; further ones are counted")
         self.counts[reason] += 1
 
+    @property
+    def total(self) -> int:
+        """Every drop so far, as the messages' uint32 ``dropped_messages`` carries it
+        (a robot's to the world with its action, the coordinator's with its teams)."""
+        return min(sum(self.counts.values()), 2**32 - 1)
+
 
 def finished_and_exiting(node) -> bool:
     """The usual end of a robot or coordinator: the episode is over and the node was

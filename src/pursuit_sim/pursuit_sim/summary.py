@@ -23,6 +23,7 @@ POLICY_DIGEST = "policy_sha256"  # run_config's key beside the RunConfig section
 def episode_summary(metrics: EpisodeMetrics, config: Mapping[str, Any], *,
                     runner: str, width: int,
                     dropped_messages: Mapping[str, int] | None = None,
+                    dropped_by_nodes: Mapping[str, int] | None = None,
                     missed_actions: int = 0,
                     offline_predators: Iterable[int] = (),
                     faults: Mapping[str, int] | None = None,
@@ -68,6 +69,7 @@ def episode_summary(metrics: EpisodeMetrics, config: Mapping[str, Any], *,
         "invalid_actions": base["invalid_actions"],
         "trajectory_sha256": base["trajectory_hash"],
         "dropped_messages": dict(sorted((dropped_messages or {}).items())),
+        "dropped_by_nodes": nodes_that_dropped(dropped_by_nodes or {}),
         "missed_actions": int(missed_actions),
         "offline_predators": sorted(int(p) for p in offline_predators),
         "faults": dict(sorted((faults or {}).items())),
@@ -77,8 +79,17 @@ def episode_summary(metrics: EpisodeMetrics, config: Mapping[str, Any], *,
 
 
 # Fields that describe how a run went over the wire, not what happened in the world.
-TRANSPORT_FIELDS = ("runner", "dropped_messages", "missed_actions", "faults", "fault_events",
-                    "wall_seconds")
+TRANSPORT_FIELDS = ("runner", "dropped_messages", "dropped_by_nodes", "missed_actions",
+                    "faults", "fault_events", "wall_seconds")
+
+
+def nodes_that_dropped(counts: Mapping[str, int]) -> dict[str, int]:
+    """The nodes that dropped messages (none: ``{}``), "coordinator" first, then the
+    robots by id (``predator_2`` before ``predator_10``)."""
+    def order(name: str) -> tuple[int, int, str]:
+        _, _, number = name.rpartition("_")
+        return (name != "coordinator", int(number) if number.isdigit() else -1, name)
+    return {name: int(counts[name]) for name in sorted(counts, key=order) if counts[name]}
 
 
 def comparable(summary: Mapping[str, Any]) -> dict[str, Any]:

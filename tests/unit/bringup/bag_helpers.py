@@ -74,15 +74,17 @@ class Builder:
             predators=predators, evaders=evaders, captures=len(done),
             captured_evaders=np.array(captured, dtype=U16), finished=k == last, censored=False)
 
-    def teams(self, log: EpisodeLog, k: int):
+    def teams(self, log: EpisodeLog, k: int, dropped: int = 0):
+        """The teams of tick k; ``dropped``, the coordinator's own count, where the
+        store's TeamAssignmentArray has the field (a store of older definitions may not)."""
         t = self.types
         teams = [t["pursuit_msgs/msg/TeamAssignment"](
             evader_id=e, evader_type=log.evader_types[e], members=np.array(m, dtype=U16),
             strategy="association", rule="a1 => b2", support=0.5, confidence=0.75,
             formed_tick=k) for e, m in log.teams[k].items()]
-        return t["pursuit_msgs/msg/TeamAssignmentArray"](header=self.header(k), tick=k,
-                                                          teams=teams, sightings=[],
-                                                          missing_inputs=np.array([], dtype=U16))
+        kind = t["pursuit_msgs/msg/TeamAssignmentArray"]
+        return kind(header=self.header(k), tick=k, teams=teams, sightings=[],
+                    missing_inputs=np.array([], dtype=U16), **drop_field(kind, dropped))
 
     def capture(self, log: EpisodeLog, c: dict[str, Any]):
         w = log.width
@@ -126,3 +128,9 @@ def small_log() -> EpisodeLog:
         evader_cells=[[4, 12], [0, 13], [0, 13], [1, 0], [1, 0]],
         teams=[{}, {1: [0, 1]}, {1: [0, 1], 0: [1]}, {0: [1]}],
         captures=[capture])
+
+
+def drop_field(kind, dropped: int) -> dict[str, int]:
+    """``dropped_messages=dropped`` for a message type that has the field, else nothing
+    (rosbags' types take every field, and a bag of older definitions lacks this one)."""
+    return {"dropped_messages": dropped} if "dropped_messages" in kind.__dataclass_fields__ else {}

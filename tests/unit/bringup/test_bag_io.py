@@ -46,7 +46,7 @@ def sample_messages(store) -> dict[str, tuple[str, object]]:
         cost=2.5, busy=True)
     action = t["pursuit_msgs/msg/PredatorAction"](
         header=b.header(2), tick=2, predator_id=0, action=1, has_target=True,
-        target=b.cell(8, 5), team_evader_id=1, partial_input=False)
+        target=b.cell(8, 5), team_evader_id=1, partial_input=False, dropped_messages=4)
     observation = t["pursuit_msgs/msg/Observation"](
         header=b.header(2), tick=2, predator_id=0,
         evaders=[t["pursuit_msgs/msg/EvaderState"](id=1, type=2, cell=b.cell(13, 5))])

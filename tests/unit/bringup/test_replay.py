@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from bag_helpers import PROTOCOL, Builder
+from bag_helpers import PROTOCOL, Builder, drop_field
 
-from pursuit_bringup.bag_io import LATCHED, BagWriter
+from pursuit_bringup.bag_io import LATCHED, BagWriter, build_typestore, pursuit_msg_dir
 from pursuit_bringup.bag_summary import summary_from_bag
 from pursuit_bringup.episode import HeadlessEpisode
 from pursuit_bringup.episode_anim import frame_indices, gif_frame_count
@@ -37,11 +37,14 @@ def episode() -> HeadlessEpisode:
     return run
 
 
-def record(run: HeadlessEpisode, path: Path, ticks: int | None = None) -> Path:
-    """The bag the recorder would have written for ``run`` (its first ``ticks`` states)."""
+def record(run: HeadlessEpisode, path: Path, ticks: int | None = None,
+           drops=lambda k, node: 0, typestore=None) -> Path:
+    """The bag the recorder would have written for ``run`` (its first ``ticks`` states);
+    ``drops(k, node)``: the count of dropped messages the node's message of tick k
+    carries (node: a robot id, or "coordinator")."""
     log, p = run.log, "/pursuit"
     states = len(log.predator_cells) if ticks is None else ticks
-    with BagWriter(path) as bag:
+    with BagWriter(path, typestore=typestore) as bag:
         b, t = Builder(bag.typestore), bag.typestore.types
         stamp = iter(range(1_000_000, 10**12, 1_000_000))
 
@@ -63,12 +66,14 @@ def record(run: HeadlessEpisode, path: Path, ticks: int | None = None) -> Path:
                 put(f"predator_{i}/observation", "pursuit_msgs/msg/Observation",
                     t["pursuit_msgs/msg/Observation"](header=b.header(k), tick=k,
                                                       predator_id=i, evaders=seen))
-                put(f"predator_{i}/action", "pursuit_msgs/msg/PredatorAction",
-                    t["pursuit_msgs/msg/PredatorAction"](
-                        header=b.header(k), tick=k, predator_id=i,
-                        action=step["actions"].get(i, 0), has_target=False,
-                        target=b.cell(0, log.width), team_evader_id=-1, partial_input=False))
-            put("teams", "pursuit_msgs/msg/TeamAssignmentArray", b.teams(log, k))
+                kind = t["pursuit_msgs/msg/PredatorAction"]
+                put(f"predator_{i}/action", "pursuit_msgs/msg/PredatorAction", kind(
+                    header=b.header(k), tick=k, predator_id=i,
+                    action=step["actions"].get(i, 0), has_target=False,
+                    target=b.cell(0, log.width), team_evader_id=-1, partial_input=False,
+                    **drop_field(kind, drops(k, i))))
+            put("teams", "pursuit_msgs/msg/TeamAssignmentArray",
+                b.teams(log, k, drops(k, "coordinator")))
             for c in (c for c in log.captures if c["tick"] == k + 1):
                 put("captures", "pursuit_msgs/msg/CaptureEvent", b.capture(log, c))
     return path
@@ -91,9 +96,36 @@ def test_summary_from_the_bag_equals_the_runs_summary(episode, tmp_path):
     summary = summary_from_bag(bag)
     assert comparable(summary) == comparable(json.loads(json.dumps(episode.summary())))
     assert summary["missed_actions"] == 0 and summary["dropped_messages"] is None
+    assert summary["dropped_by_nodes"] == {}  # the nodes' own counts ride in the bag
     # The world's fault counters are not in a bag either: unknown, not "none" ({}, []).
     assert summary["faults"] is None and summary["fault_events"] is None
     assert "interrupted" not in summary
+
+
+def test_the_nodes_own_drop_counts_come_from_their_recorded_messages(episode, tmp_path):
+    """The highest count each node's actions (or teams) carried, as the world keeps them;
+    robots that dropped nothing are left out."""
+    def drops(k, node):
+        return {"coordinator": 1, 2: k}.get(node, 0) if k < 5 else (7 if node == 2 else 0)
+    summary = summary_from_bag(record(episode, tmp_path / "bag", drops=drops))
+    assert summary["dropped_by_nodes"] == {"coordinator": 1, "predator_2": 7}
+    assert comparable(summary) == comparable(json.loads(json.dumps(episode.summary())))
+
+
+def test_a_bag_of_messages_without_drop_counts_gives_none(episode, tmp_path):
+    """A bag recorded before actions and teams carried the counts: unknown (null), not
+    none ({}); the rest of the summary as before."""
+    old = tmp_path / "msg"
+    old.mkdir()
+    for path in pursuit_msg_dir().glob("*.msg"):
+        lines = path.read_text().splitlines(keepends=True)  # comment lines may stay
+        (old / path.name).write_text("".join(
+            line for line in lines if not line.startswith("uint32 dropped_messages")))
+    assert "dropped_messages" not in (old / "PredatorAction.msg").read_text()
+    summary = summary_from_bag(record(episode, tmp_path / "bag",
+                                      typestore=build_typestore(old)))
+    assert summary["dropped_by_nodes"] is None
+    assert comparable(summary) == comparable(json.loads(json.dumps(episode.summary())))
 
 
 def test_a_bag_the_world_ended_early_gives_an_interrupted_summary(tmp_path):

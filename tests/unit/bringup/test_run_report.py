@@ -111,3 +111,23 @@ def test_a_signal_after_the_episode_ended_changes_nothing(tmp_path):
     signals = Signals()
     signals(2, None)  # SIGINT
     assert _watch(group, _Progress(), 30.0, signals, [], summary_path) == 0
+
+
+def test_the_final_line_names_the_nodes_that_dropped_messages(tmp_path, capsys):
+    """The world's drops (by reason, summed) and every other node's own count, in the
+    summary's order; nothing is said when none dropped any."""
+    path = tmp_path / "summary.json"
+    summary = _summary_after(30, False)
+    path.write_text(json.dumps(summary))
+    assert finish(tmp_path, 0, path, record=False, config=CONFIG, ended=[],
+                  interrupted=None) == 0
+    assert "dropped" not in capsys.readouterr().out
+    summary.update(dropped_messages={"invalid": 2, "stale": 1},
+                   dropped_by_nodes={"coordinator": 4, "predator_1": 1})
+    path.unlink()
+    path.write_text(json.dumps(summary))
+    assert finish(tmp_path, 0, path, record=False, config=CONFIG, ended=[],
+                  interrupted=None) == 0
+    out = capsys.readouterr().out
+    assert ("messages dropped by world 3, coordinator 4, predator_1 1 (logs/<node>.log "
+            "names the first of each reason)") in out, out
