@@ -176,7 +176,7 @@ def per_tick(ticks: int | None, seed: int) -> dict:
     total = [t for t, _ in ms]
     steady = total[STEADY_AFTER:]
     return {"scenario": "scale", "seed": seed, "ticks": len(ms),
-            "done": episode.metrics.done, "ticks_per_s": round(len(ms) / sum(total) * 1e3, 2),
+            "whole_episode": not ticks, "ticks_per_s": round(len(ms) / sum(total) * 1e3, 2),
             "steady_ticks_per_s": round(len(steady) / sum(steady) * 1e3, 2) if steady else None,
             "median_ms": round(float(sorted(total)[len(total) // 2]), 1),
             "ms": [round(t, 1) for t in total], "teams_ms": [round(f, 1) for _, f in ms]}
@@ -279,10 +279,12 @@ def main() -> None:
         r = per_tick(args.ticks, 0)
         for k, (t, f) in enumerate(zip(r["ms"], r["teams_ms"], strict=True)):
             print(f"tick {k:3d}: {t:6.1f} ms, team formation {f:6.1f}")
-        print(f"scale, seed 0: {r['ticks']} ticks{' (the whole episode)' if r['done'] else ''}"
-              f" = {r['ticks_per_s']:.2f} ticks/s; after tick {STEADY_AFTER - 1}: "
-              f"{r['steady_ticks_per_s']} ticks/s; median tick {r['median_ms']} ms "
-              f"(goal {SCALE_GOAL:g} ticks/s)")
+        steady = r["steady_ticks_per_s"]
+        print(f"scale, seed 0: {r['ticks']} ticks"
+              f"{' (the whole episode)' if r['whole_episode'] else ''} = "
+              f"{r['ticks_per_s']:.2f} ticks/s"
+              + (f"; after tick {STEADY_AFTER - 1}: {steady} ticks/s" if steady else "")
+              + f"; median tick {r['median_ms']} ms (goal {SCALE_GOAL:g} ticks/s)")
         print(json.dumps({"bench": "headless_per_tick"} | r))
         return
     args.ticks = args.ticks or 20

@@ -121,7 +121,7 @@ def render(r: dict[str, dict], folder: Path) -> str:
 
 def per_tick_line(pt: dict) -> list[str]:
     """The scale episode tick by tick (``bench_headless.py --per-tick``) in one line."""
-    played = "the whole episode" if pt["done"] else "the first ticks"
+    played = "the whole episode" if pt["whole_episode"] else "the first ticks"
     steady = (f"; after the first five, {pt['steady_ticks_per_s']} ticks/s"
               if pt["steady_ticks_per_s"] is not None else "")
     first = ", ".join(f"{t:g} ({f:g})" for t, f in zip(pt["ms"][:5], pt["teams_ms"][:5],
