@@ -49,12 +49,12 @@ from .mining import (
     thresholds,
 )
 from .params import CoordinatorParams
+from .sample import as_sample_set
 from .scoring import (
     HistoryView,
     admit,
     in_service_order,
     sample_set,
-    transaction_of,
     u_scores,
     v_scores,
 )
@@ -101,9 +101,10 @@ def mine_evader(
     min_sup, min_conf = thresholds(
         need, len(sample), params.min_confidence, params.confidence_floor
     )
-    items = {pid: transaction_of(f) for pid, f in sample.items()}
+    sample = as_sample_set(evader.evader_id, sample)
+    items = sample.transactions
     v = v_scores(sample, params)
-    rest = sorted(sample)
+    rest = list(sample.pids)
     claims: dict[int, Claim] = {}
     set_aside: set[int] = set()
     passes: list[tuple[Rule, ...]] = []
@@ -120,7 +121,7 @@ def mine_evader(
         for index, rule in enumerate(interesting):
             for pid in rest:
                 if pid not in claims and rule.matches(items[pid]):
-                    rank = (pass_no, index, sample[pid].busy, -v[pid], pid)
+                    rank = (pass_no, index, sample.busy_of(pid), -v[pid], pid)
                     claims[pid] = Claim(pid, evader.evader_id, rule, rank)
         rest = [p for p in rest if p not in claims]
         if not params.set_aside_first:

@@ -13,7 +13,10 @@ bins leave values outside them unnamed; we clip into the nearest bin:
 
 from __future__ import annotations
 
+import itertools
 import math
+
+import numpy as np
 
 ITEMS = (
     "a1", "a2", "b1", "b2", "b3", "c1", "c2", "c3",
@@ -90,6 +93,35 @@ def transaction(
             bin_load(busy),
         )
     )
+
+
+# Every transaction by its bins' code (``transactions``): a* x b* x c* x d* x e* x f*.
+_BINS = (("a1", "a2"), ("b1", "b2", "b3"), ("c1", "c2", "c3"), ("d1", "d2", "d3"),
+         ("e1", "e2"), ("f1", "f2"))
+_BY_CODE = tuple(frozenset(items) for items in itertools.product(*_BINS))
+
+
+def transactions(force, cre, pro, rev, eli, busy) -> list[frozenset[str]]:
+    """``transaction`` of every element of equal-length arrays: the same bins, by the
+    same comparisons, and NaN rejected the same way (the first column holding one is
+    named). Hundreds of predators of one D_Ej share a handful of transactions, so
+    each is one shared frozenset (``_BY_CODE``), not one built per predator."""
+    columns = [np.asarray(v, dtype=np.float64) for v in (force, cre, pro, rev, eli)]
+    for name, values in zip(("force", "credibility", "probability", "revenue",
+                             "eligibility"), columns, strict=True):
+        if np.isnan(values).any():
+            raise ValueError(f"{name} is NaN; it has no bin")
+    force, cre, pro, rev, eli = columns
+    bins = (np.where(force >= 0.0, 0, 1),
+            np.where(cre >= 0.9, 0, np.where(cre >= 0.5, 1, 2)),
+            np.where(pro < 0.3, 0, np.where(pro < 0.6, 1, 2)),
+            np.where(rev <= 0.0, 0, np.where(rev <= 200.0, 1, 2)),
+            np.where(eli >= 0.5, 0, 1),
+            np.asarray(busy, dtype=bool).astype(np.int64))
+    code = np.zeros(force.shape, dtype=np.int64)
+    for index, width in zip(bins, map(len, _BINS), strict=True):
+        code = code * width + index  # the order of itertools.product
+    return [_BY_CODE[k] for k in code.tolist()]
 
 
 def reward_share(evader_type: int, kappa: float = 20.0) -> float:

@@ -11,9 +11,12 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Protocol
 
+import numpy as np
+
 from .attributes import EvaderInfo, PairFeatures, PredatorAttributes
-from .discretise import revenue, transaction
+from .discretise import reward_share
 from .params import CoordinatorParams
+from .sample import SampleSet, as_sample_set, min_max
 
 
 class HistoryView(Protocol):
@@ -24,27 +27,6 @@ class HistoryView(Protocol):
     def capture_probability(self, predator_id: int, evader_id: int, tick: int) -> float: ...
 
 
-def pair_features(
-    attrs: PredatorAttributes,
-    evader: EvaderInfo,
-    history: HistoryView,
-    tick: int,
-    params: CoordinatorParams,
-) -> PairFeatures:
-    """Combine a predator's broadcast with the coordinator's history for one evader."""
-    return PairFeatures(
-        predator_id=attrs.predator_id,
-        evader_id=evader.evader_id,
-        force=float(attrs.force),
-        cre=history.credibility(attrs.predator_id, evader.evader_id),
-        pro=history.capture_probability(attrs.predator_id, evader.evader_id, tick),
-        rev=revenue(evader.evader_type, attrs.cost, params.kappa),
-        eli=float(attrs.eli),
-        busy=bool(attrs.busy),
-        path_length=int(attrs.path_length),
-    )
-
-
 def sample_set(
     evader: EvaderInfo,
     attributes: Mapping[tuple[int, int], PredatorAttributes],
@@ -52,44 +34,42 @@ def sample_set(
     history: HistoryView,
     tick: int,
     params: CoordinatorParams,
-) -> dict[int, PairFeatures]:
-    """D_Ej as features: one entry per pooled predator that broadcast for E_j."""
-    out: dict[int, PairFeatures] = {}
+) -> SampleSet:
+    """D_Ej as features: one entry per pooled predator that broadcast for E_j; its
+    broadcast (force, eli, busy, path length) with the coordinator's history (cre,
+    pro) and rev = Rew - Cos (``discretise.revenue``, one subtraction per predator)."""
+    eid = evader.evader_id
+    pids, force, cre, pro, cost, eli, busy, path = ([] for _ in range(8))
     for pid in sorted(pool):
-        attrs = attributes.get((pid, evader.evader_id))
-        if attrs is not None:
-            out[pid] = pair_features(attrs, evader, history, tick, params)
-    return out
+        attrs = attributes.get((pid, eid))
+        if attrs is None:
+            continue
+        pids.append(pid)
+        force.append(float(attrs.force))
+        cre.append(history.credibility(pid, eid))
+        pro.append(history.capture_probability(pid, eid, tick))
+        cost.append(float(attrs.cost))
+        eli.append(float(attrs.eli))
+        busy.append(bool(attrs.busy))
+        path.append(int(attrs.path_length))
+    rev = reward_share(evader.evader_type, params.kappa) - np.array(cost, dtype=np.float64)
+    return SampleSet.from_columns(eid, pids, force, cre, pro, rev, eli, busy, path)
 
 
-def transaction_of(features: PairFeatures) -> frozenset[str]:
-    return transaction(
-        features.force, features.cre, features.pro, features.rev, features.eli, features.busy
-    )
-
-
-def min_max(values: Mapping[int, float]) -> dict[int, float]:
-    """Min-max normalise to [0, 1]; all-equal values map to 0.0."""
-    if not values:
-        return {}
-    low, high = min(values.values()), max(values.values())
-    span = high - low
-    return {k: ((v - low) / span if span > 0 else 0.0) for k, v in values.items()}
-
-
-def v_scores(sample: Mapping[int, PairFeatures], params: CoordinatorParams) -> dict[int, float]:
+def v_scores(sample: Mapping[int, PairFeatures], params: CoordinatorParams,
+             evader_id: int = -1) -> dict[int, float]:
     """V_ij = w1 Pro_ij + w2 Rev_norm (tie-break among rule candidates)."""
-    rev = min_max({pid: f.rev for pid, f in sample.items()})
-    return {pid: params.w1 * f.pro + params.w2 * rev[pid] for pid, f in sample.items()}
+    s = as_sample_set(evader_id, sample)
+    v = params.w1 * s.pro + params.w2 * min_max(s.rev)
+    return dict(zip(s.pids, v.tolist(), strict=True))
 
 
-def u_scores(sample: Mapping[int, PairFeatures], params: CoordinatorParams) -> dict[int, float]:
+def u_scores(sample: Mapping[int, PairFeatures], params: CoordinatorParams,
+             evader_id: int = -1) -> dict[int, float]:
     """U_ij = w3 F_norm + w4 Cre_ij + w5 Eli_ij (filling short teams)."""
-    force = min_max({pid: f.force for pid, f in sample.items()})
-    return {
-        pid: params.w3 * force[pid] + params.w4 * f.cre + params.w5 * f.eli
-        for pid, f in sample.items()
-    }
+    s = as_sample_set(evader_id, sample)
+    u = params.w3 * min_max(s.force) + params.w4 * s.cre + params.w5 * s.eli
+    return dict(zip(s.pids, u.tolist(), strict=True))
 
 
 def service_key(evader: EvaderInfo, order: str) -> tuple:
