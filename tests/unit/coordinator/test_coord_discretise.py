@@ -116,3 +116,24 @@ def test_reward_and_revenue():
 )
 def test_eligibility_formula(cab, busy, expected):
     assert d.eligibility(cab, busy) == pytest.approx(expected)
+
+
+EDGES = [-1e9, -1e-12, -0.0, 0.0, 0.0999, 0.1, 0.2999, 0.3, 0.4999, 0.5, 0.5999, 0.6,
+         0.8999, 0.9, 0.99, 1.0, 1.5, 199.999, 200.0, 200.001, 1000.0, 1e9, math.inf, -math.inf]
+
+
+@given(st.lists(st.tuples(*(st.one_of(finite, st.sampled_from(EDGES)) for _ in range(5)),
+                          st.booleans()), max_size=40))
+def test_the_columns_bin_as_one_transaction_at_a_time(rows):
+    """``transactions`` over columns gives each row's ``transaction`` (edges included)."""
+    columns = list(zip(*rows, strict=True)) if rows else [[]] * 6
+    assert d.transactions(*columns) == [d.transaction(*row) for row in rows]
+
+
+@pytest.mark.parametrize("name, column", [("force", 0), ("credibility", 1), ("probability", 2),
+                                          ("revenue", 3), ("eligibility", 4)])
+def test_the_columns_refuse_nan_naming_the_attribute(name, column):
+    columns = [[1.0, 0.7], [0.7, 0.7], [0.5, 0.5], [10.0, 10.0], [0.5, 0.5], [False, True]]
+    columns[column][1] = math.nan
+    with pytest.raises(ValueError, match=f"{name} is NaN"):
+        d.transactions(*columns)
