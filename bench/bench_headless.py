@@ -148,8 +148,9 @@ def per_tick(ticks: int | None, seed: int) -> dict:
     stepped as ``run()`` steps (the first tick, then the rest frozen), to the episode's
     end or ``ticks``."""
     config = RunConfig().with_world(seed=seed, **SCALE)
+    limit = config.world.max_ticks  # the episode's own
     if ticks:
-        config = replace(config, world=replace(config.world, max_ticks=ticks))
+        config = replace(config, world=replace(config.world, max_ticks=min(ticks, limit)))
     episode = HeadlessEpisode(config)
     clock, teams = time.perf_counter, [0.0]
     form = episode.coordinator.step
@@ -176,7 +177,8 @@ def per_tick(ticks: int | None, seed: int) -> dict:
     total = [t for t, _ in ms]
     steady = total[STEADY_AFTER:]
     return {"scenario": "scale", "seed": seed, "ticks": len(ms),
-            "whole_episode": not ticks, "ticks_per_s": round(len(ms) / sum(total) * 1e3, 2),
+            "whole_episode": episode.metrics.capture_time is not None or len(ms) >= limit,
+            "ticks_per_s": round(len(ms) / sum(total) * 1e3, 2),
             "steady_ticks_per_s": round(len(steady) / sum(steady) * 1e3, 2) if steady else None,
             "median_ms": round(float(sorted(total)[len(total) // 2]), 1),
             "ms": [round(t, 1) for t in total], "teams_ms": [round(f, 1) for _, f in ms]}
@@ -272,9 +274,11 @@ def main() -> None:
     parser.add_argument("--gc", action="store_true",
                         help="scale: the collector's cost, stepped by hand against run()")
     parser.add_argument("--per-tick", action="store_true",
-                        help="scale: every tick's ms to the episode's end (or --ticks if "
-                             "given), team formation's within it")
+                        help="scale only (seed 0): every tick's ms to the episode's end "
+                             "(or --ticks if given), team formation's within it")
     args = parser.parse_args()
+    if args.ticks is not None and args.ticks < 1:
+        parser.error(f"--ticks must be >= 1, got {args.ticks}")
     if args.per_tick:
         r = per_tick(args.ticks, 0)
         for k, (t, f) in enumerate(zip(r["ms"], r["teams_ms"], strict=True)):
@@ -287,7 +291,7 @@ def main() -> None:
               + f"; median tick {r['median_ms']} ms (goal {SCALE_GOAL:g} ticks/s)")
         print(json.dumps({"bench": "headless_per_tick"} | r))
         return
-    args.ticks = args.ticks or 20
+    args.ticks = 20 if args.ticks is None else args.ticks
     if args.gc:
         r = collector(args.ticks, 0)
         for name, v in r.items():

@@ -239,8 +239,8 @@ def test_a_fuzzed_graph_stays_up_and_keeps_its_trajectory(ros_context, executor)
     # The robots' own counts reach the summary with their actions: up to each one's last
     # action (drops after it are the node's alone), and the fuzz starts at tick 2.
     by_node = summary["dropped_by_nodes"]
-    assert by_node and set(by_node) <= {"coordinator", *(f"predator_{i}" for i in
-                                                         range(len(robots)))}
+    assert set(by_node) <= {"coordinator", *(f"predator_{i}" for i in range(len(robots)))}
+    assert by_node.get("coordinator", 0) >= 1 and len(by_node) >= 2, by_node
     for i, robot in enumerate(robots):
         assert by_node.get(f"predator_{i}", 0) <= total(robot.dropped)
     assert by_node.get("coordinator", 0) <= total(coordinator.dropped)

@@ -17,8 +17,9 @@ the graph published, tick by tick, and fed to the same ``EpisodeMetrics`` and
 Transport fields: ``missed_actions`` counts the online robots without a recorded action
 for a tick, ``offline_predators`` comes from the final state and ``wall_seconds`` from
 the stamps of the first and final states, ``dropped_by_nodes`` from the counts that
-every recorded action and teams message carries (the highest per node, as the world
-keeps them; null for a bag recorded before the messages had them);
+every recorded action and teams message carries (those the world's checks accept,
+tallied as the world tallies them, ``summary.DropTally``; null for a bag recorded
+before the messages had them);
 ``dropped_messages``, ``faults`` and ``fault_events`` are the world's own counters, not
 in a bag (null: unknown, not none).
 
@@ -40,7 +41,8 @@ import numpy as np
 from pursuit_sim.events import CaptureEvent, TickResult
 from pursuit_sim.grid import ACTIONS, STAY, Grid
 from pursuit_sim.metrics import EpisodeMetrics
-from pursuit_sim.summary import episode_summary, nodes_that_dropped
+from pursuit_sim.summary import DropTally, episode_summary
+from pursuit_sim.validation import Limits, check_action, check_teams
 
 from .bag_episode import _blocked, _index, _only_map, _states_by_tick
 from .bag_io import DEFAULT_PREFIX, BagError, bag_topics, normalise_prefix, read_bag
@@ -74,7 +76,10 @@ def summary_from_bag(path: str | os.PathLike, prefix: str = DEFAULT_PREFIX) -> d
         missed_actions=_missed(states, actions),
         offline_predators=[p.id for p in states[-1].predators if not p.online],
         wall_seconds=_seconds(states[-1]) - _seconds(states[0]))
-    summary["dropped_by_nodes"] = _node_drops(bag, prefix, robot_topics, names["teams"])
+    limits = Limits(int(config["world"]["n_predators"]), int(config["world"]["n_evaders"]),
+                    grid.width, grid.height)
+    summary["dropped_by_nodes"] = _node_drops(bag, prefix, robot_topics, names["teams"],
+                                              limits, states)
     if not metrics.done:  # the world ended the episode early (SIGINT, SIGTERM)
         summary["interrupted"] = True
     # The world's counters are not recorded: unknown here, which {} or [] would deny.
@@ -111,21 +116,37 @@ def _robot_messages(bag: Mapping[str, list], prefix: str, topics: Sequence[str],
 
 
 def _node_drops(bag: Mapping[str, list], prefix: str, robot_topics: Sequence[str],
-                teams_topic: str) -> dict[str, int] | None:
-    """Each node's own count of dropped messages, the highest its recorded actions (a
-    robot) or teams (the coordinator) carry, as ``episode_summary`` lists them; None when
-    a message has no such field (a bag recorded before it existed)."""
-    sources = [("coordinator", bag.get(teams_topic, []))] + [
-        (f"predator_{ROBOT_TOPIC.fullmatch(t[len(prefix):]).group(1)}", bag[t])
-        for t in robot_topics if t.endswith("/action")]
-    counts: dict[str, int] = {}
-    for name, messages in sources:
+                teams_topic: str, limits: Limits, states: Sequence[Any]
+                ) -> dict[str, int] | None:
+    """Each node's own count of dropped messages from its recorded actions (a robot) or
+    teams (the coordinator), of the messages the world's checks accept, tallied as the
+    world tallies them (a robot rejoins at the first state that shows it online again);
+    None when a message has no such field (a bag recorded before it existed)."""
+    sources = [("coordinator", None, bag.get(teams_topic, []))] + [
+        (f"predator_{robot}", int(robot), bag[t]) for t in robot_topics
+        if t.endswith("/action") for robot in [ROBOT_TOPIC.fullmatch(t[len(prefix):])[1]]]
+    tally = DropTally()
+    for name, robot, messages in sources:
+        rejoins = [] if robot is None else _rejoin_ticks(states, robot)
         for _, message in messages:
             count = getattr(message, "dropped_messages", None)
             if count is None:
                 return None
-            counts[name] = max(counts.get(name, 0), int(count))
-    return nodes_that_dropped(counts)
+            while rejoins and int(message.tick) >= rejoins[0]:
+                tally.renewed(name)
+                rejoins.pop(0)
+            invalid = (check_teams(message, limits) if robot is None
+                       else check_action(message, robot, limits))
+            if not invalid:
+                tally.note(name, int(count))
+    return tally.counts
+
+
+def _rejoin_ticks(states: Sequence[Any], robot: int) -> list[int]:
+    """Ticks whose state shows ``robot`` online after one that showed it offline."""
+    def online(state) -> bool:
+        return any(p.online for p in state.predators if int(p.id) == robot)
+    return [t for t in range(1, len(states)) if online(states[t]) and not online(states[t - 1])]
 
 
 def _replay_metrics(config: Mapping[str, Any], states: Sequence[Any], grid: Grid,

@@ -247,7 +247,7 @@ def _drop_words(summary: dict) -> str:
     if not counts:
         return ""
     named = ", ".join(f"{name} {count}" for name, count in counts.items())
-    return f", messages dropped by {named} (logs/<node>.log names the first of each reason)"
+    return f", messages dropped by {named} (the nodes' logs in logs/ name the first of each reason)"
 
 
 def _no_summary_why(folder: Path) -> str:

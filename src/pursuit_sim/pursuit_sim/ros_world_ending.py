@@ -72,7 +72,7 @@ class WorldEnding:
         wall = (self._end_time or self._now()) - start
         summary = episode_summary(self.metrics, self.run_config, runner="ros",
                                   width=self.grid.width, dropped_messages=dropped,
-                                  dropped_by_nodes=self.node_drops,
+                                  dropped_by_nodes=self.node_drops.counts,
                                   missed_actions=self.missed_actions,
                                   offline_predators=offline, faults=self.faults,
                                   fault_events=self.fault_events, wall_seconds=wall)

@@ -86,6 +86,7 @@ class WorldFaults:
             self.world.set_online(i, True)
             self.missed.answered(i)
             self._event("rejoined", i)
+            self.node_drops.renewed(f"predator_{i}")  # maybe a new process, counting anew
             self.get_logger().info(f"tick {self.world.tick}: predator {i} rejoined")
         self._rejoining.clear()
 

@@ -83,6 +83,44 @@ TRANSPORT_FIELDS = ("runner", "dropped_messages", "dropped_by_nodes", "missed_ac
                     "faults", "fault_events", "wall_seconds")
 
 
+class DropTally:
+    """Each node's own count of dropped messages from the counts its messages carry
+    (``dropped_messages`` of every action or teams message: its count so far).
+
+    The highest count heard is kept: another writer on a robot's topic (two robots
+    started with one id, a fuzzer) must not lower it. A robot restarted with the same
+    id counts from 0 again: once the world has seen it rejoin (``renewed``), a count
+    below the highest starts a new count, and the old one is kept and added. (A robot
+    restarted before it was marked offline, or a restarted coordinator, shows only
+    the highest of its counts.)"""
+
+    def __init__(self) -> None:
+        self._highest: dict[str, int] = {}
+        self._before: dict[str, int] = {}  # the counts of earlier incarnations
+        self._renewed: set[str] = set()
+
+    def renewed(self, name: str) -> None:
+        """The node rejoined: its next count may be a new process's."""
+        self._renewed.add(name)
+
+    def note(self, name: str, count: int) -> None:
+        highest = self._highest.get(name, 0)
+        if name in self._renewed:
+            self._renewed.discard(name)
+            if count < highest:  # a new process: the old one's count is final
+                self._before[name] = self._before.get(name, 0) + highest
+                self._highest[name] = int(count)
+                return
+        if count > highest:
+            self._highest[name] = int(count)
+
+    @property
+    def counts(self) -> dict[str, int]:
+        """Node name -> its drops, as ``nodes_that_dropped`` lists them."""
+        return nodes_that_dropped({name: self._before.get(name, 0) + highest
+                                   for name, highest in self._highest.items()})
+
+
 def nodes_that_dropped(counts: Mapping[str, int]) -> dict[str, int]:
     """The nodes that dropped messages (none: ``{}``), "coordinator" first, then the
     robots by id (``predator_2`` before ``predator_10``)."""

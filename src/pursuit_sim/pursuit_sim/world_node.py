@@ -60,6 +60,7 @@ from .ros_parameters import (
 from .ros_world_ending import WorldEnding, stop_on_signals
 from .ros_world_faults import COORDINATOR_KEY, WorldFaults
 from .ros_world_startup import WorldStartup
+from .summary import DropTally
 from .validation import Limits, check_action, check_teams
 from .world import World
 
@@ -110,7 +111,7 @@ class WorldNode(WorldStartup, WorldEnding, WorldFaults, Node):
         self._init_faults()
         self._drop = DropLog(self.get_logger())
         self.dropped = self._drop.counts  # by reason, for summaries and tests
-        self.node_drops: dict[str, int] = {}  # the robots' and coordinator's own counts
+        self.node_drops = DropTally()  # the robots' and the coordinator's own counts
         self.actions: TickInbox[int] = TickInbox()
         self.teams_inbox: TickInbox[dict[int, tuple[int, ...]]] = TickInbox(frozenset({0}))
         self.teams: dict[int, tuple[int, ...]] = {}
@@ -244,7 +245,7 @@ class WorldNode(WorldStartup, WorldEnding, WorldFaults, Node):
             self._drop("invalid", invalid)
             return
         self._note_offline_answer(topic_id, message.tick)
-        self._note_node_drops(f"predator_{topic_id}", message.dropped_messages)
+        self.node_drops.note(f"predator_{topic_id}", message.dropped_messages)
         reason = self.actions.offer(message.tick, topic_id, int(message.action),
                                     lambda s: 0 <= s < self.config.n_predators)
         if reason:
@@ -260,7 +261,7 @@ class WorldNode(WorldStartup, WorldEnding, WorldFaults, Node):
         if invalid:
             self._drop("invalid", invalid)
             return
-        self._note_node_drops("coordinator", message.dropped_messages)
+        self.node_drops.note("coordinator", message.dropped_messages)
         teams = teams_from_message(message)
         reason = self.teams_inbox.offer(message.tick, COORDINATOR, teams, lambda s: True)
         if reason:
@@ -270,13 +271,6 @@ class WorldNode(WorldStartup, WorldEnding, WorldFaults, Node):
             if message.missing_inputs:  # the coordinator's input timeout
                 self._event("teams_without_inputs", [int(m) for m in message.missing_inputs])
         self._maybe_step()
-
-    def _note_node_drops(self, name: str, count: int) -> None:
-        """A node's own count of dropped messages, as its latest action or teams carry
-        it: the highest one heard (messages may come out of order; a robot restarted
-        with the same id counts from 0 again, so the dead one's count is kept)."""
-        if count > self.node_drops.get(name, 0):
-            self.node_drops[name] = int(count)
 
     def _maybe_step(self) -> None:
         if self.phase == "acting" and self.actions.complete and self.teams_inbox.complete:

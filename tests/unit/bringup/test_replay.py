@@ -7,6 +7,7 @@ its replayed summary must equal the headless summary under ``comparable``.
 
 from __future__ import annotations
 
+import copy
 import json
 from pathlib import Path
 
@@ -110,6 +111,35 @@ def test_the_nodes_own_drop_counts_come_from_their_recorded_messages(episode, tm
     summary = summary_from_bag(record(episode, tmp_path / "bag", drops=drops))
     assert summary["dropped_by_nodes"] == {"coordinator": 1, "predator_2": 7}
     assert comparable(summary) == comparable(json.loads(json.dumps(episode.summary())))
+
+
+def test_drop_counts_of_messages_the_world_refuses_are_not_taken(episode, tmp_path):
+    """An action naming another robot than its topic's carries a count the world never
+    takes (it drops the message as invalid): nor does the bag's summary."""
+    bag = record(episode, tmp_path / "bag", drops=lambda k, node: 1 if node == 0 else 0)
+    with BagWriter(tmp_path / "with_foreign") as out:
+        for topic, msgtype, message, stamp, offered in _messages(bag):
+            out.write_message(topic, msgtype, message, stamp, offered)
+            if topic.endswith("predator_0/action") and message.tick == 3:
+                foreign = copy.copy(message)
+                foreign.predator_id, foreign.dropped_messages = 1, 99
+                out.write_message(topic, msgtype, foreign, stamp + 1, offered)
+    summary = summary_from_bag(tmp_path / "with_foreign")
+    assert summary["dropped_by_nodes"] == {"predator_0": 1}
+
+
+def _messages(path: Path):
+    """(topic, type, message, stamp, offered QoS) of every message of the bag at
+    ``path``, in time order (to copy it with changes)."""
+    from rosbags.rosbag2 import Reader
+
+    from pursuit_bringup.bag_io import reader_typestore
+
+    with Reader(path) as reader:
+        store = reader_typestore(reader.connections)
+        for conn, stamp, raw in reader.messages():
+            yield (conn.topic, conn.msgtype, store.deserialize_cdr(raw, conn.msgtype), stamp,
+                   list(conn.ext.offered_qos_profiles))
 
 
 def test_a_bag_of_messages_without_drop_counts_gives_none(episode, tmp_path):
@@ -278,3 +308,15 @@ def test_invalid_actions_are_recounted(episode, tmp_path):
     finally:
         actions[i] = original
     assert summary["invalid_actions"] == episode.summary()["invalid_actions"] + 1
+
+
+def test_a_robot_rejoins_at_the_first_state_that_shows_it_online_again():
+    from types import SimpleNamespace as S
+
+    from pursuit_bringup.bag_summary import _rejoin_ticks
+
+    def state(*online):
+        return S(predators=[S(id=i, online=up) for i, up in enumerate(online)])
+    states = [state(True, True), state(True, False), state(True, False), state(True, True),
+              state(False, True), state(True, True)]
+    assert _rejoin_ticks(states, 1) == [3] and _rejoin_ticks(states, 0) == [5]

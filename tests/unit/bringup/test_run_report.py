@@ -129,5 +129,5 @@ def test_the_final_line_names_the_nodes_that_dropped_messages(tmp_path, capsys):
     assert finish(tmp_path, 0, path, record=False, config=CONFIG, ended=[],
                   interrupted=None) == 0
     out = capsys.readouterr().out
-    assert ("messages dropped by world 3, coordinator 4, predator_1 1 (logs/<node>.log "
-            "names the first of each reason)") in out, out
+    assert ("messages dropped by world 3, coordinator 4, predator_1 1 (the nodes' logs in "
+            "logs/ name the first of each reason)") in out, out
