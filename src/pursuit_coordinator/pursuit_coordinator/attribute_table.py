@@ -9,7 +9,8 @@ the headless runner's columns compute their values only then as well).
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import Protocol
 
 from .attributes import PredatorAttributes
@@ -27,6 +28,41 @@ class Columns(Protocol):
         """(force, cab, eli, path length, cost) of ``evader_id``, None when the robot
         does not remember it."""
         ...
+
+
+@dataclass
+class Broadcasts:
+    """Robots' broadcasts for one evader, one list per field (a sample set's input)."""
+
+    pids: list[int] = field(default_factory=list)
+    force: list[float] = field(default_factory=list)
+    eli: list[float] = field(default_factory=list)
+    path_length: list[int] = field(default_factory=list)
+    cost: list[float] = field(default_factory=list)
+    busy: list[bool] = field(default_factory=list)
+
+    def add(self, pid: int, force: float, eli: float, path_length: int, cost: float,
+            busy: bool) -> None:
+        self.pids.append(pid)
+        self.force.append(force)
+        self.eli.append(eli)
+        self.path_length.append(path_length)
+        self.cost.append(cost)
+        self.busy.append(busy)
+
+
+def broadcasts_of(attributes: Mapping[tuple[int, int], PredatorAttributes], evader_id: int,
+                  pids: Iterable[int]) -> Broadcasts:
+    """``AttributeTable.broadcasts`` of any mapping of records (the ROS node's dict, a
+    test's): the same values, read record by record."""
+    if isinstance(attributes, AttributeTable):
+        return attributes.broadcasts(evader_id, pids)
+    out = Broadcasts()
+    for pid in pids:
+        a = attributes.get((pid, evader_id))
+        if a is not None:
+            out.add(pid, a.force, a.eli, a.path_length, a.cost, a.busy)
+    return out
 
 
 class AttributeTable(Mapping[tuple[int, int], PredatorAttributes]):
@@ -52,6 +88,18 @@ class AttributeTable(Mapping[tuple[int, int], PredatorAttributes]):
             return default
         force, cab, eli, path_length, cost = found
         return PredatorAttributes(pid, eid, force, cab, eli, path_length, cost, c.busy)
+
+    def broadcasts(self, evader_id: int, pids: Iterable[int]) -> Broadcasts:
+        """What a sample set reads of ``evader_id`` from each of ``pids`` that remembers
+        it, in their order: the values ``get`` gives, without a record per pair (hundreds
+        of robots a waiting evader at 512 robots)."""
+        out = Broadcasts()
+        for pid in pids:
+            c = self._robots.get(pid)
+            found = None if c is None else c.value_of(evader_id)
+            if found is not None:
+                out.add(pid, found[0], found[2], found[3], found[4], c.busy)
+        return out
 
     def __getitem__(self, key: tuple[int, int]) -> PredatorAttributes:
         record = self.get(key)

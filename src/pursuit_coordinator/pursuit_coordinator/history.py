@@ -75,8 +75,10 @@ class History:
         return PairRecord(found.successes, found.failures, found.hunts, found.credibility)
 
     def credibility(self, predator_id: int, evader_id: int) -> float:
-        """k2, Cre_ij; cre0 (0.7) for a pair with no experience."""
-        return self.record(predator_id, evader_id).credibility
+        """k2, Cre_ij; cre0 (0.7) for a pair with no experience. (Read in place, not
+        from a ``record`` copy: every sample set asks it of hundreds of pairs.)"""
+        found = self._pairs.get((predator_id, evader_id))
+        return self.params.cre0 if found is None else found.credibility
 
     def hunts_all(self, predator_id: int) -> int:
         """C_a: teams predator_id joined, over all evaders."""
@@ -111,7 +113,8 @@ class History:
 
         Our reconstruction of the paper's lost Eq. (8) from its text.
         """
-        successes = self.record(predator_id, evader_id).successes
+        found = self._pairs.get((predator_id, evader_id))  # in place, as credibility
+        successes = 0 if found is None else found.successes
         ratio = successes / max(1, self.hunts_all(predator_id))
         return min(1.0, ratio * self.time_factor(evader_id, tick))
 

@@ -13,6 +13,7 @@ from typing import Protocol
 
 import numpy as np
 
+from .attribute_table import broadcasts_of
 from .attributes import EvaderInfo, PairFeatures, PredatorAttributes
 from .discretise import reward_share
 from .params import CoordinatorParams
@@ -39,21 +40,12 @@ def sample_set(
     broadcast (force, eli, busy, path length) with the coordinator's history (cre,
     pro) and rev = Rew - Cos (``discretise.revenue``, one subtraction per predator)."""
     eid = evader.evader_id
-    pids, force, cre, pro, cost, eli, busy, path = ([] for _ in range(8))
-    for pid in sorted(pool):
-        attrs = attributes.get((pid, eid))
-        if attrs is None:
-            continue
-        pids.append(pid)
-        force.append(float(attrs.force))
-        cre.append(history.credibility(pid, eid))
-        pro.append(history.capture_probability(pid, eid, tick))
-        cost.append(float(attrs.cost))
-        eli.append(float(attrs.eli))
-        busy.append(bool(attrs.busy))
-        path.append(int(attrs.path_length))
-    rev = reward_share(evader.evader_type, params.kappa) - np.array(cost, dtype=np.float64)
-    return SampleSet.from_columns(eid, pids, force, cre, pro, rev, eli, busy, path)
+    b = broadcasts_of(attributes, eid, sorted(pool))
+    cre = [history.credibility(pid, eid) for pid in b.pids]
+    pro = [history.capture_probability(pid, eid, tick) for pid in b.pids]
+    rev = reward_share(evader.evader_type, params.kappa) - np.array(b.cost, dtype=np.float64)
+    return SampleSet.from_columns(eid, b.pids, b.force, cre, pro, rev, b.eli, b.busy,
+                                  b.path_length)
 
 
 def v_scores(sample: Mapping[int, PairFeatures], params: CoordinatorParams,

@@ -132,6 +132,25 @@ class LazyColumns:
         return self.batch.value_of(self.index, evader_id)
 
 
+@dataclass(frozen=True, slots=True)
+class EvaderBlock:
+    """One evader's values for every robot of a batch that remembers it: each robot's
+    position (``rows``, by its index in the batch) and one list per field."""
+
+    rows: dict[int, int]
+    force: list[float]
+    cab: list[float]
+    eli: list[float]
+    path_length: list[int]
+    cost: list[float]
+
+    def value_of(self, robot: int) -> tuple[float, float, float, int, float] | None:
+        k = self.rows.get(robot)
+        if k is None:
+            return None
+        return self.force[k], self.cab[k], self.eli[k], self.path_length[k], self.cost[k]
+
+
 class EvaderBlocks:
     """The requests of one model; per evader, on first read, every remembering
     robot's values (``_pair_values`` over that evader's pairs)."""
@@ -141,7 +160,7 @@ class EvaderBlocks:
         self._requests: list[AttributeRequest] = []
         self._ids: dict[int, list[int]] = {}  # id(known) -> its evader ids
         self._cells: dict[int, dict[int, int]] | None = None  # id(known) -> eid -> cell
-        self._blocks: dict[int, dict[int, tuple]] = {}  # eid -> robot index -> values
+        self._blocks: dict[int, EvaderBlock] = {}
 
     def add(self, request: AttributeRequest) -> LazyColumns:
         ids = self._ids.get(id(request.known))
@@ -152,20 +171,23 @@ class EvaderBlocks:
                            len(self._requests) - 1)
 
     def values(self, robot: int, evader_id: int) -> tuple[float, float, float, int, float]:
-        return self._block_of(evader_id)[robot]
+        found = self.value_of(robot, evader_id)
+        if found is None:
+            raise KeyError((robot, evader_id))
+        return found
 
     def value_of(self, robot: int, evader_id: int) -> tuple[float, float, float, int, float] | None:
         """``values``, or None when robot ``robot`` does not remember ``evader_id`` (its
         block holds exactly the robots that do)."""
-        return self._block_of(evader_id).get(robot)
+        return self._block_of(evader_id).value_of(robot)
 
-    def _block_of(self, evader_id: int) -> dict[int, tuple]:
+    def _block_of(self, evader_id: int) -> EvaderBlock:
         block = self._blocks.get(evader_id)
         if block is None:
             block = self._blocks[evader_id] = self._block(evader_id)
         return block
 
-    def _block(self, evader_id: int) -> dict[int, tuple]:
+    def _block(self, evader_id: int) -> EvaderBlock:
         if self._cells is None:
             self._cells = {}
             for r in self._requests:
@@ -182,7 +204,8 @@ class EvaderBlocks:
             self.model, np.array([r.cell for r in chosen], dtype=np.int64),
             np.array(cells, dtype=np.int64), np.array([r.busy for r in chosen], dtype=bool),
             np.array([r.penalties for r in chosen], dtype=np.float64))
-        return dict(zip(robots, zip(*(v.tolist() for v in values), strict=True), strict=True))
+        return EvaderBlock({robot: k for k, robot in enumerate(robots)},
+                           *(v.tolist() for v in values))
 
 
 def _evaders_per_known(group: list[AttributeRequest]) -> dict[int, tuple]:

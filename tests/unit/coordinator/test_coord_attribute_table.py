@@ -8,7 +8,7 @@ from dataclasses import fields
 import numpy as np
 import pytest
 
-from pursuit_coordinator.attribute_table import AttributeTable
+from pursuit_coordinator.attribute_table import AttributeTable, broadcasts_of
 from pursuit_coordinator.attributes import PredatorAttributes
 from pursuit_predator.attributes import AttributeColumns
 
@@ -64,3 +64,23 @@ def test_two_columns_of_one_robot_are_refused():
     rng = np.random.default_rng(0)
     with pytest.raises(ValueError, match="two sets"):
         AttributeTable([_random_columns(rng, 3), _random_columns(rng, 3)])
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_broadcasts_read_the_records_values_from_a_table_and_a_dict_alike(seed):
+    """A sample set's input (``broadcasts_of``): the table's columns and the dict of
+    records give the same robots, in the order asked, with the same values."""
+    rng = np.random.default_rng(seed)
+    columns = [_random_columns(rng, pid) for pid in range(25)]
+    table, records = AttributeTable(columns), _old_handover(columns)
+    for evader in range(0, 40, 3):
+        pids = rng.permutation(30).tolist()  # unknown robots 25..29 too
+        got = [broadcasts_of(source, evader, pids) for source in (table, records)]
+        expected = [records[(p, evader)] for p in pids if (p, evader) in records]
+        for b in got:
+            assert b.pids == [a.predator_id for a in expected]
+            assert [float(v).hex() for v in b.force + b.eli + b.cost] == [
+                float(v).hex() for v in [a.force for a in expected] + [a.eli for a in expected]
+                + [a.cost for a in expected]]
+            assert b.path_length == [a.path_length for a in expected]
+            assert b.busy == [a.busy for a in expected]
