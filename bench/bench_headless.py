@@ -110,15 +110,20 @@ class TimedEpisode(HeadlessEpisode):
             setattr(obj, name, timed)
 
 
-def scale(ticks: int, seed: int, parts: bool, by_hand: bool = False) -> dict:
+def scale(ticks: int, seed: int, parts: bool, by_hand: bool = False, skip: int = 0) -> dict:
     """The scale ticks through ``HeadlessEpisode.run`` (``by_hand``: ``step()`` in a
-    loop, without its collector setting)."""
+    loop, without its collector setting); ``skip``: ticks played first, untimed (the
+    first ticks form the teams of every evader seen at once)."""
     config = RunConfig().with_world(seed=seed, **SCALE)
     config = replace(config, world=replace(config.world, max_ticks=ticks))
     start = time.perf_counter()
     episode = (TimedEpisode if parts else HeadlessEpisode)(config)
     episode.brains[0].context.model  # noqa: B018 - the set-up includes every table
     build = time.perf_counter() - start
+    for _ in range(skip):
+        episode.step()
+    if parts:
+        episode.parts.update(dict.fromkeys(episode.parts, 0.0))  # in place: the timers hold it
     if by_hand:
         start = time.perf_counter()
         while not episode.done:
@@ -131,9 +136,9 @@ def scale(ticks: int, seed: int, parts: bool, by_hand: bool = False) -> dict:
             if parts:
                 episode.unwrap()
         seconds = episode.wall_seconds
-    played = episode.world.tick
+    played = episode.world.tick - skip
     out = {"scenario": "scale", "grid": "128x128", "predators": SCALE["n_predators"],
-           "evaders": SCALE["n_evaders"], "seed": seed, "ticks": played,
+           "evaders": SCALE["n_evaders"], "seed": seed, "ticks": played, "skipped": skip,
            "captures": len(episode.metrics.captures), "build_s": round(build, 2),
            "seconds": round(seconds, 3),
            "ticks_per_s": round(played / seconds, 2), "goal_ticks_per_s": SCALE_GOAL,
@@ -273,6 +278,8 @@ def main() -> None:
     parser.add_argument("--rows", action="store_true", help="time one distance row")
     parser.add_argument("--gc", action="store_true",
                         help="scale: the collector's cost, stepped by hand against run()")
+    parser.add_argument("--skip", type=int, default=0,
+                        help="scale: ticks played before the timed ones (of --ticks)")
     parser.add_argument("--per-tick", action="store_true",
                         help="scale only (seed 0): every tick's ms to the episode's end "
                              "(or --ticks if given), team formation's within it")
@@ -316,10 +323,13 @@ def main() -> None:
         print(f"paper setting, seeds 0..{args.seeds - 1}: {r['ticks']} ticks in "
               f"{r['seconds']:.2f} s = {r['ticks_per_s']:.1f} ticks/s")
     if args.scenario in ("scale", "both"):
-        r = scale(args.ticks, 0, args.parts)
+        if not 0 <= args.skip < args.ticks:
+            parser.error(f"--skip must be 0 to --ticks - 1, got {args.skip}")
+        r = scale(args.ticks, 0, args.parts, skip=args.skip)
         results.append(r)
         print(f"scale 128x128, 512 robots, 128 evaders: set-up {r['build_s']:.1f} s; "
-              f"{r['ticks']} ticks in {r['seconds']:.2f} s = {r['ticks_per_s']:.2f} ticks/s "
+              f"{r['ticks']} ticks{f' after {args.skip}' if args.skip else ''} in "
+              f"{r['seconds']:.2f} s = {r['ticks_per_s']:.2f} ticks/s "
               f"(goal {SCALE_GOAL:g}: {'met' if r['goal_met'] else 'not met'})")
         if args.parts:
             print("  ms per tick: " + ", ".join(f"{k} {v}" for k, v in r["ms_per_tick"].items()))
