@@ -96,8 +96,16 @@ def min_max(values: np.ndarray) -> np.ndarray:
     ``scoring``'s module docstring)."""
     if values.size == 0:
         return values.copy()
-    low, high = values.min(), values.max()
-    span = high - low
-    if span > 0:
-        return (values - low) / span
+    with quiet_floats():
+        low, high = values.min(), values.max()
+        span = high - low
+        if span > 0:
+            return (values - low) / span
     return np.zeros_like(values)
+
+
+def quiet_floats():
+    """numpy's float errors ignored, as Python's float arithmetic ignores them: huge
+    finite values (which pass the message checks) overflow to inf, and inf - inf is
+    NaN, without a RuntimeWarning in the coordinator's log."""
+    return np.errstate(over="ignore", invalid="ignore")

@@ -17,7 +17,7 @@ from .attribute_table import broadcasts_of
 from .attributes import EvaderInfo, PairFeatures, PredatorAttributes
 from .discretise import reward_share
 from .params import CoordinatorParams
-from .sample import SampleSet, as_sample_set, min_max
+from .sample import SampleSet, as_sample_set, min_max, quiet_floats
 
 
 class HistoryView(Protocol):
@@ -43,7 +43,9 @@ def sample_set(
     b = broadcasts_of(attributes, eid, sorted(pool))
     cre = [history.credibility(pid, eid) for pid in b.pids]
     pro = [history.capture_probability(pid, eid, tick) for pid in b.pids]
-    rev = reward_share(evader.evader_type, params.kappa) - np.array(b.cost, dtype=np.float64)
+    with quiet_floats():
+        rev = reward_share(evader.evader_type, params.kappa) - np.array(b.cost,
+                                                                       dtype=np.float64)
     return SampleSet.from_columns(eid, b.pids, b.force, cre, pro, rev, b.eli, b.busy,
                                   b.path_length)
 
@@ -52,7 +54,8 @@ def v_scores(sample: Mapping[int, PairFeatures], params: CoordinatorParams,
              evader_id: int = -1) -> dict[int, float]:
     """V_ij = w1 Pro_ij + w2 Rev_norm (tie-break among rule candidates)."""
     s = as_sample_set(evader_id, sample)
-    v = params.w1 * s.pro + params.w2 * min_max(s.rev)
+    with quiet_floats():
+        v = params.w1 * s.pro + params.w2 * min_max(s.rev)
     return dict(zip(s.pids, v.tolist(), strict=True))
 
 
@@ -60,7 +63,8 @@ def u_scores(sample: Mapping[int, PairFeatures], params: CoordinatorParams,
              evader_id: int = -1) -> dict[int, float]:
     """U_ij = w3 F_norm + w4 Cre_ij + w5 Eli_ij (filling short teams)."""
     s = as_sample_set(evader_id, sample)
-    u = params.w3 * min_max(s.force) + params.w4 * s.cre + params.w5 * s.eli
+    with quiet_floats():
+        u = params.w3 * min_max(s.force) + params.w4 * s.cre + params.w5 * s.eli
     return dict(zip(s.pids, u.tolist(), strict=True))
 
 

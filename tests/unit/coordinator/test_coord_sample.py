@@ -60,3 +60,18 @@ def test_the_scores_are_the_one_predator_formulas_to_the_last_bit(data, w1, w3):
         k: params.w3 * force[k] + params.w4 * f.cre + params.w5 * f.eli
         for k, f in features.items()}
     assert v_scores(features, params, 3) == v_scores(sample, params)  # a plain mapping too
+
+
+def test_huge_values_overflow_quietly_as_python_floats_do(recwarn):
+    """Finite forces near the float limit pass the message checks; their min-max
+    overflows to inf and NaN as Python's arithmetic does, with no numpy warning."""
+    params = CoordinatorParams()
+    features = _features([(1e308, 0.5, 0.5, 1e308, 0.5, False, 1),
+                          (-1e308, 0.5, 0.5, -1e308, 0.5, True, 2)])
+    sample = SampleSet.of(3, features.values())
+    expected = {k: params.w3 * v + params.w4 * 0.5 + params.w5 * 0.5
+                for k, v in _min_max({k: f.force for k, f in features.items()}).items()}
+    got = u_scores(sample, params)
+    assert [repr(got[k]) for k in sorted(got)] == [repr(expected[k]) for k in sorted(expected)]
+    v_scores(sample, params)
+    assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
