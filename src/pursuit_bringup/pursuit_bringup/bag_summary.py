@@ -125,9 +125,9 @@ def _node_drops(bag: Mapping[str, list], prefix: str, robot_topics: Sequence[str
     sources = [("coordinator", None, bag.get(teams_topic, []))] + [
         (f"predator_{robot}", int(robot), bag[t]) for t in robot_topics
         if t.endswith("/action") for robot in [ROBOT_TOPIC.fullmatch(t[len(prefix):])[1]]]
-    tally = DropTally()
+    tally, rejoined = DropTally(), _rejoin_ticks(states)
     for name, robot, messages in sources:
-        rejoins = [] if robot is None else _rejoin_ticks(states, robot)
+        rejoins = list(rejoined.get(robot, ()))
         for _, message in messages:
             count = getattr(message, "dropped_messages", None)
             if count is None:
@@ -142,11 +142,18 @@ def _node_drops(bag: Mapping[str, list], prefix: str, robot_topics: Sequence[str
     return tally.counts
 
 
-def _rejoin_ticks(states: Sequence[Any], robot: int) -> list[int]:
-    """Ticks whose state shows ``robot`` online after one that showed it offline."""
-    def online(state) -> bool:
-        return any(p.online for p in state.predators if int(p.id) == robot)
-    return [t for t in range(1, len(states)) if online(states[t]) and not online(states[t - 1])]
+def _rejoin_ticks(states: Sequence[Any]) -> dict[int, list[int]]:
+    """Robot id -> the ticks whose state shows it online after one that showed it
+    offline (one pass over the states, not one per robot)."""
+    out: dict[int, list[int]] = {}
+    before: dict[int, bool] = {}
+    for t, state in enumerate(states):
+        for p in state.predators:
+            robot, up = int(p.id), bool(p.online)
+            if up and before.get(robot) is False:
+                out.setdefault(robot, []).append(t)
+            before[robot] = up
+    return out
 
 
 def _replay_metrics(config: Mapping[str, Any], states: Sequence[Any], grid: Grid,

@@ -101,7 +101,7 @@ def mine_evader(
     min_sup, min_conf = thresholds(
         need, len(sample), params.min_confidence, params.confidence_floor
     )
-    sample = as_sample_set(evader.evader_id, sample)
+    sample = as_sample_set(sample)
     items = sample.transactions
     v = v_scores(sample, params)
     rest = list(sample.pids)

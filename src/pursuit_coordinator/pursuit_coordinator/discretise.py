@@ -27,6 +27,14 @@ ITEM_RANK = {item: rank for rank, item in enumerate(ITEMS)}
 ATTRIBUTE_OF = {item: "k" + str("abcdef".index(item[0]) + 1) for item in ITEMS}
 
 
+# The bins' edges, shared by the one-value bins and ``transactions`` (the columns).
+FORCE_EDGE = 0.0  # a1 from here up
+CRE_EDGES = (0.9, 0.5)  # b1 from the first up, b2 from the second
+PRO_EDGES = (0.3, 0.6)  # c1 below the first, c2 below the second
+REV_EDGES = (0.0, 200.0)  # d1 up to the first, d2 up to the second
+ELI_EDGE = 0.5  # e1 from here up
+
+
 def _check(name: str, value: float) -> float:
     value = float(value)
     if math.isnan(value):
@@ -36,15 +44,15 @@ def _check(name: str, value: float) -> float:
 
 def bin_force(force: float) -> str:
     """k1: a1 when F_ij >= 0 (pulled towards the evader), a2 when < 0."""
-    return "a1" if _check("force", force) >= 0.0 else "a2"
+    return "a1" if _check("force", force) >= FORCE_EDGE else "a2"
 
 
 def bin_credibility(cre: float) -> str:
     """k2: b1 [0.9, 1), b2 [0.5, 0.9), b3 [0.1, 0.5); clipped outside."""
     cre = _check("credibility", cre)
-    if cre >= 0.9:
+    if cre >= CRE_EDGES[0]:
         return "b1"
-    if cre >= 0.5:
+    if cre >= CRE_EDGES[1]:
         return "b2"
     return "b3"
 
@@ -52,9 +60,9 @@ def bin_credibility(cre: float) -> str:
 def bin_probability(pro: float) -> str:
     """k3: c1 [0, 0.3), c2 [0.3, 0.6), c3 [0.6, 1]; clipped outside."""
     pro = _check("probability", pro)
-    if pro < 0.3:
+    if pro < PRO_EDGES[0]:
         return "c1"
-    if pro < 0.6:
+    if pro < PRO_EDGES[1]:
         return "c2"
     return "c3"
 
@@ -62,16 +70,16 @@ def bin_probability(pro: float) -> str:
 def bin_revenue(rev: float) -> str:
     """k4: d1 <= 0, d2 (0, 200], d3 (200, 1000]; above 1000 also d3."""
     rev = _check("revenue", rev)
-    if rev <= 0.0:
+    if rev <= REV_EDGES[0]:
         return "d1"
-    if rev <= 200.0:
+    if rev <= REV_EDGES[1]:
         return "d2"
     return "d3"
 
 
 def bin_eligibility(eli: float) -> str:
     """k5: e1 [0.5, 1], e2 [0, 0.5); clipped outside."""
-    return "e1" if _check("eligibility", eli) >= 0.5 else "e2"
+    return "e1" if _check("eligibility", eli) >= ELI_EDGE else "e2"
 
 
 def bin_load(busy: bool) -> str:
@@ -112,11 +120,11 @@ def transactions(force, cre, pro, rev, eli, busy) -> list[frozenset[str]]:
         if np.isnan(values).any():
             raise ValueError(f"{name} is NaN; it has no bin")
     force, cre, pro, rev, eli = columns
-    bins = (np.where(force >= 0.0, 0, 1),
-            np.where(cre >= 0.9, 0, np.where(cre >= 0.5, 1, 2)),
-            np.where(pro < 0.3, 0, np.where(pro < 0.6, 1, 2)),
-            np.where(rev <= 0.0, 0, np.where(rev <= 200.0, 1, 2)),
-            np.where(eli >= 0.5, 0, 1),
+    bins = (np.where(force >= FORCE_EDGE, 0, 1),
+            np.where(cre >= CRE_EDGES[0], 0, np.where(cre >= CRE_EDGES[1], 1, 2)),
+            np.where(pro < PRO_EDGES[0], 0, np.where(pro < PRO_EDGES[1], 1, 2)),
+            np.where(rev <= REV_EDGES[0], 0, np.where(rev <= REV_EDGES[1], 1, 2)),
+            np.where(eli >= ELI_EDGE, 0, 1),
             np.asarray(busy, dtype=bool).astype(np.int64))
     code = np.zeros(force.shape, dtype=np.int64)
     for index, width in zip(bins, map(len, _BINS), strict=True):

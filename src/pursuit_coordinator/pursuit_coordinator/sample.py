@@ -84,11 +84,13 @@ class SampleSet(Mapping[int, PairFeatures]):
                                                 self.eli, self.busy), strict=True))
 
 
-def as_sample_set(evader_id: int, sample: Mapping[int, PairFeatures]) -> SampleSet:
-    """``sample`` itself when it is one, else its features as columns."""
+def as_sample_set(sample: Mapping[int, PairFeatures]) -> SampleSet:
+    """``sample`` itself when it is one, else its features as columns (the evader's id
+    read off them; -1 for an empty one, which has no features to give back)."""
     if isinstance(sample, SampleSet):
         return sample
-    return SampleSet.of(evader_id, sample.values())
+    features = list(sample.values())
+    return SampleSet.of(features[0].evader_id if features else -1, features)
 
 
 def min_max(values: np.ndarray) -> np.ndarray:

@@ -50,19 +50,17 @@ def sample_set(
                                   b.path_length)
 
 
-def v_scores(sample: Mapping[int, PairFeatures], params: CoordinatorParams,
-             evader_id: int = -1) -> dict[int, float]:
+def v_scores(sample: Mapping[int, PairFeatures], params: CoordinatorParams) -> dict[int, float]:
     """V_ij = w1 Pro_ij + w2 Rev_norm (tie-break among rule candidates)."""
-    s = as_sample_set(evader_id, sample)
+    s = as_sample_set(sample)
     with quiet_floats():
         v = params.w1 * s.pro + params.w2 * min_max(s.rev)
     return dict(zip(s.pids, v.tolist(), strict=True))
 
 
-def u_scores(sample: Mapping[int, PairFeatures], params: CoordinatorParams,
-             evader_id: int = -1) -> dict[int, float]:
+def u_scores(sample: Mapping[int, PairFeatures], params: CoordinatorParams) -> dict[int, float]:
     """U_ij = w3 F_norm + w4 Cre_ij + w5 Eli_ij (filling short teams)."""
-    s = as_sample_set(evader_id, sample)
+    s = as_sample_set(sample)
     with quiet_floats():
         u = params.w3 * min_max(s.force) + params.w4 * s.cre + params.w5 * s.eli
     return dict(zip(s.pids, u.tolist(), strict=True))

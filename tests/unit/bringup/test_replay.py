@@ -319,4 +319,4 @@ def test_a_robot_rejoins_at_the_first_state_that_shows_it_online_again():
         return S(predators=[S(id=i, online=up) for i, up in enumerate(online)])
     states = [state(True, True), state(True, False), state(True, False), state(True, True),
               state(False, True), state(True, True)]
-    assert _rejoin_ticks(states, 1) == [3] and _rejoin_ticks(states, 0) == [5]
+    assert _rejoin_ticks(states) == {1: [3], 0: [5]}

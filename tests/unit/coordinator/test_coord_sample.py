@@ -44,7 +44,7 @@ def test_a_sample_set_reads_back_its_features_and_their_transactions(data):
     assert sample.transactions == {pid: transaction(f.force, f.cre, f.pro, f.rev, f.eli,
                                                     f.busy) for pid, f in features.items()}
     assert all(sample.busy_of(pid) == f.busy for pid, f in features.items())
-    assert as_sample_set(3, sample) is sample and 1 not in sample
+    assert as_sample_set(sample) is sample and 1 not in sample
 
 
 @given(rows, st.floats(0, 2), st.floats(0, 2))
@@ -59,7 +59,7 @@ def test_the_scores_are_the_one_predator_formulas_to_the_last_bit(data, w1, w3):
     assert u_scores(sample, params) == {
         k: params.w3 * force[k] + params.w4 * f.cre + params.w5 * f.eli
         for k, f in features.items()}
-    assert v_scores(features, params, 3) == v_scores(sample, params)  # a plain mapping too
+    assert v_scores(features, params) == v_scores(sample, params)  # a plain mapping too
 
 
 def test_huge_values_overflow_quietly_as_python_floats_do(recwarn):
